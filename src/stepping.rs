@@ -10,7 +10,7 @@
 //!
 //! Large `h‖F‖` is handled by computing both at `h / 2^k` and doubling:
 //! `Φ(2h) = Φ(h)²`, `W(2h) = W(h) + Φ(h)ᵀ W(h) Φ(h)`, so a step of 10⁶ s is as
-//! exact as one of 1 ms.
+//! exact as one of 1 ms. The doublings are bounded by [`MAX_HALVINGS`].
 
 use nalgebra::DMatrix;
 
@@ -18,6 +18,23 @@ use crate::vehicle::{coord, Vehicle, NQ, NU};
 
 /// Augmented-state size for the largest model (18 states + u + u̇).
 pub const MAX_AUGMENTED: usize = 18 + 2 * NU;
+
+/// At most this many doublings, a step of up to 2^100 ≈ 1.3e30 times the
+/// vehicle's fastest time scale (the balanced `1/‖F‖₁`). The default vehicle
+/// needs 34 for a step of 10⁶ s; only parameters tens of decades from any
+/// vehicle need more, and each doubling multiplies the round-off of the
+/// step by up to two, so past this the result would be neither exact nor
+/// cheap (a thousand doublings for norms near 1e300).
+pub const MAX_HALVINGS: i32 = 100;
+
+/// A step longer than the exact discretisation can span.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTooLong {
+    pub h: f64,
+    /// `h ‖F‖₁` of the balanced augmented matrix: the step in units of the
+    /// vehicle's fastest time scale (infinite when it overflows).
+    pub scale: f64,
+}
 
 /// The exact step of one vehicle for one step size.
 #[derive(Debug, Clone)]
@@ -32,10 +49,11 @@ pub struct Discretisation {
 }
 
 impl Discretisation {
-    /// `None` when `h ‖F‖` overflows: no step that long can be represented.
-    pub fn new(vehicle: &Vehicle, h: f64) -> Option<Discretisation> {
+    /// Refused when `h ‖F‖₁` (balanced) overflows or exceeds `2^MAX_HALVINGS`:
+    /// no step that long can be computed exactly. `h` must be positive and finite.
+    pub fn new(vehicle: &Vehicle, h: f64) -> Result<Discretisation, StepTooLong> {
         if !(h > 0.0 && h.is_finite()) {
-            return None;
+            return Err(StepTooLong { h, scale: f64::NAN });
         }
         let n = vehicle.n_states();
         let m = n + 2 * NU;
@@ -59,10 +77,11 @@ impl Discretisation {
 
         // Halve until ‖F̃ h₀‖₁ ≤ 1, where the Van Loan exponential is well scaled.
         let norm = f.column_iter().map(|col| col.abs().sum()).fold(0.0, f64::max);
-        if !(norm * h).is_finite() {
-            return None;
+        let scale = norm * h;
+        if !scale.is_finite() || scale > 2f64.powi(MAX_HALVINGS) {
+            return Err(StepTooLong { h, scale });
         }
-        let halvings = if norm * h > 1.0 { (norm * h).log2().ceil() as i32 } else { 0 };
+        let halvings = if scale > 1.0 { scale.log2().ceil() as i32 } else { 0 };
         let h0 = h / 2f64.powi(halvings);
         let (mut phi, mut w) = van_loan(&f, &q, h0);
         for _ in 0..halvings {
@@ -87,7 +106,7 @@ impl Discretisation {
             gram.push(w[(i, i)]);
             gram.extend((i + 1..m).map(|j| w[(i, j)] + w[(j, i)]));
         }
-        Some(Discretisation { h, n, update, gram, gram_rows })
+        Ok(Discretisation { h, n, update, gram, gram_rows })
     }
 
     pub fn step_size(&self) -> f64 {
@@ -162,8 +181,8 @@ pub struct DiscretisationCache {
 impl DiscretisationCache {
     const CAPACITY: usize = 8;
 
-    /// The discretisation for `h`; `None` if `h` is too long to represent.
-    pub fn get(&mut self, vehicle: &Vehicle, h: f64) -> Option<&Discretisation> {
+    /// The discretisation for `h`, or why there is none.
+    pub fn get(&mut self, vehicle: &Vehicle, h: f64) -> Result<&Discretisation, StepTooLong> {
         if let Some(i) = self.entries.iter().position(|d| d.h.to_bits() == h.to_bits()) {
             // Most recently used first: a fixed-step run hits index 0.
             if i != 0 {
@@ -176,7 +195,7 @@ impl DiscretisationCache {
             }
             self.entries.insert(0, Discretisation::new(vehicle, h)?);
         }
-        self.entries.first()
+        Ok(&self.entries[0])
     }
 
     pub fn clear(&mut self) {

@@ -283,3 +283,28 @@ fn simulator_refuses_bad_states() {
     assert!(sim.restore(SimulatorState { x: vec![0.0; n], time: 0.0, ay_squared_integral: -1.0 }).is_err());
     assert_eq!(sim.state(), &before);
 }
+
+/// A step of more than 2^100 of the vehicle's fastest time scale is refused at
+/// once, naming h and the ratio, with nothing changed. For the default vehicle
+/// (balanced ‖F‖₁ ≈ 852 /s) the bound is near 1.5e27 s: 1e27 s is taken.
+#[test]
+fn steps_beyond_the_exact_discretisations_span_are_refused() {
+    let mut sim = Simulator::new(&params(Ly6, Lx2));
+    let before = sim.state().clone();
+    let u = Inputs::default();
+    let e = sim.step(1e30, &u, None).unwrap_err();
+    match e {
+        StepError::TooLong { h, scale } => {
+            assert_eq!(h, 1e30);
+            assert!(scale.is_finite() && scale > 2f64.powi(100), "{scale:e}");
+        }
+        other => panic!("expected TooLong, got {other:?}"),
+    }
+    let text = e.to_string();
+    assert!(text.contains("h = 1e30 s") && text.contains("2^100") && text.contains("take shorter steps"), "{text}");
+    assert_eq!(sim.state(), &before);
+    if let Err(e) = sim.step(1e27, &u, None) {
+        panic!("{e}")
+    }
+    assert_eq!(sim.state().time, 1e27);
+}
