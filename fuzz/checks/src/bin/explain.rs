@@ -2,6 +2,7 @@
 //! each with the time it took, for reading a crash artefact before turning it
 //! into a regression, and for finding slow calls.
 
+use std::io::Write;
 use std::time::Instant;
 
 fn main() {
@@ -10,9 +11,12 @@ fn main() {
         println!("{path}:");
         let mut run = fuzz_checks::call_sequence::Run::new();
         for (k, op) in fuzz_checks::call_sequence::decode(&data).iter().enumerate() {
+            // The call first, so that the one that fails is the last line.
+            print!("  {k:2} {op:?}");
+            let _ = std::io::stdout().flush();
             let t = Instant::now();
             run.apply(op);
-            println!("  {k:2} {:>9.3} ms  {op:?}", t.elapsed().as_secs_f64() * 1e3);
+            println!("  ({:.3} ms)", t.elapsed().as_secs_f64() * 1e3);
         }
     }
 }

@@ -707,10 +707,13 @@ impl Run {
     }
 }
 
-/// A valid call that was refused names one of `reasons` (when the error was logged).
+/// A valid call that was refused names one of `reasons` in its error message,
+/// when there is one: the host may have switched the error category off and
+/// left others (call tracing) on.
 fn assert_reason(o: &Outcome, name: &str, reasons: &[&str]) {
+    let mut errors = o.messages.iter().filter(|m| m.status != OK).peekable();
     assert!(
-        o.messages.is_empty() || o.messages.iter().any(|m| reasons.iter().any(|r| m.text.contains(r))),
+        errors.peek().is_none() || errors.any(|m| reasons.iter().any(|r| m.text.contains(r))),
         "{name} refused a valid call for another reason than {reasons:?}: {:?}",
         o.messages
     );
