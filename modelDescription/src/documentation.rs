@@ -54,7 +54,10 @@ offset is neglected, and the track displacement acts through the wheel&ndash;rai
 gives first derivatives with <code>fmi2SetRealInputDerivatives</code> (first-order hold; the derivatives apply to the next
 step only). Results do not depend on how an interval is split into steps. <code>carbody.ayRms</code> integrates
 <code>ay<sup>2</sup></code> exactly over every step (Van Loan). At <code>fmi2ExitInitializationMode</code> an unstable vehicle
-(largest real eigenvalue &gt; 0) is reported as a warning with the critical speed; it simulates on.</p>
+(largest real eigenvalue &gt; 0) is reported as a warning with the critical speed; it simulates on.
+A step whose states or outputs would leave the finite numbers (an unstable vehicle over a long step) is refused with
+<code>fmi2Error</code> and changes nothing, and so is a step of more than 2<sup>100</sup> times the vehicle's fastest
+time scale (the default vehicle: longer than about 1.5e27 s), which no exact step can span.</p>
 
 <h2>Known deviations from the paper</h2>
 <ul>
