@@ -21,7 +21,7 @@ pub const MAX_AUGMENTED: usize = 18 + 2 * NU;
 
 /// At most this many doublings, a step of up to 2^100 ≈ 1.3e30 times the
 /// vehicle's fastest time scale (the balanced `1/‖F‖₁`). The default vehicle
-/// needs 34 for a step of 10⁶ s; only parameters tens of decades from any
+/// (`‖F‖₁` ≈ 852 /s) needs 30 for a step of 10⁶ s; only parameters tens of decades from any
 /// vehicle need more, and each doubling multiplies the round-off of the
 /// step by up to two, so past this the result would be neither exact nor
 /// cheap (a thousand doublings for norms near 1e300).
