@@ -6,7 +6,7 @@ use std::fmt;
 use crate::inputs::Inputs;
 use crate::outputs::Outputs;
 use crate::params::Parameters;
-use crate::stepping::DiscretisationCache;
+use crate::stepping::{DiscretisationCache, StepTooLong};
 use crate::vehicle::Vehicle;
 
 /// Why a step was refused (nothing changed).
@@ -20,9 +20,8 @@ pub enum StepError {
     /// step, or a step too long to represent); the state is unchanged.
     Overflow(f64),
     /// `h` spans more than `2^MAX_HALVINGS` of the vehicle's fastest time
-    /// scale (`scale` = h‖F‖₁, balanced): only vehicles tens of decades from
-    /// physical get there.
-    TooLong { h: f64, scale: f64 },
+    /// scale: only vehicles tens of decades from physical get there.
+    TooLong(StepTooLong),
 }
 
 pub const INPUT_NAMES: [&str; 6] = ["yt1", "curvature1", "cant1", "yt2", "curvature2", "cant2"];
@@ -32,11 +31,7 @@ impl fmt::Display for StepError {
         match *self {
             StepError::StepSize(h) => write!(f, "step size h = {h} is not allowed: it must be positive and finite"),
             StepError::Overflow(h) => write!(f, "a step of h = {h} s would overflow the state (the vehicle grows without bound over it): take shorter steps"),
-            StepError::TooLong { h, scale } => write!(
-                f,
-                "a step of h = {h:e} s is {scale:.3e} times the vehicle's fastest time scale, more than the 2^{} the exact step can span: take shorter steps (or check the parameters: no vehicle is that stiff)",
-                crate::stepping::MAX_HALVINGS
-            ),
+            StepError::TooLong(e) => e.fmt(f),
             StepError::Input { index, value, slope } => write!(
                 f,
                 "input {}{} = {value} is not allowed: it must be finite",
@@ -117,7 +112,7 @@ impl Simulator {
         if let Some(s) = &sa {
             check_finite(s, true)?;
         }
-        let d = self.cache.get(&self.vehicle, h).map_err(|e| StepError::TooLong { h, scale: e.scale })?;
+        let d = self.cache.get(&self.vehicle, h).map_err(StepError::TooLong)?;
         let mut before = [0.0; crate::stepping::MAX_AUGMENTED];
         before[..self.state.x.len()].copy_from_slice(&self.state.x);
         let integral = d.advance(&mut self.state.x, &ua, sa.as_ref()).ok_or(StepError::Overflow(h))?;

@@ -12,6 +12,8 @@
 //! `Φ(2h) = Φ(h)²`, `W(2h) = W(h) + Φ(h)ᵀ W(h) Φ(h)`, so a step of 10⁶ s is as
 //! exact as one of 1 ms. The doublings are bounded by [`MAX_HALVINGS`].
 
+use std::fmt;
+
 use nalgebra::DMatrix;
 
 use crate::vehicle::{coord, Vehicle, NQ, NU};
@@ -34,6 +36,16 @@ pub struct StepTooLong {
     /// `h ‖F‖₁` of the balanced augmented matrix: the step in units of the
     /// vehicle's fastest time scale (infinite when it overflows).
     pub scale: f64,
+}
+
+impl fmt::Display for StepTooLong {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "a step of h = {:e} s is {:.3e} times the vehicle's fastest time scale, more than the 2^{MAX_HALVINGS} the exact step can span: take shorter steps (or check the parameters: no vehicle is that stiff)",
+            self.h, self.scale
+        )
+    }
 }
 
 /// The exact step of one vehicle for one step size.

@@ -294,7 +294,7 @@ fn steps_beyond_the_exact_discretisations_span_are_refused() {
     let u = Inputs::default();
     let e = sim.step(1e30, &u, None).unwrap_err();
     match e {
-        StepError::TooLong { h, scale } => {
+        StepError::TooLong(railvehicle::stepping::StepTooLong { h, scale }) => {
             assert_eq!(h, 1e30);
             assert!(scale.is_finite() && scale > 2f64.powi(100), "{scale:e}");
         }
