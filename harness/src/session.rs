@@ -9,7 +9,7 @@ use serde_json::json;
 
 use crate::comfort;
 use crate::fmi::{Causality, Fmu, FmiError, Instance, ScalarType, Selection, Value as FmiValue};
-use crate::run::{assess, CurveShape, PassageSignal, Plan, RearDelay, RecordSignal, Recording, Scaled, Scenario, Signal, Slave, Stop, Table, Track, Value};
+use crate::run::{assess, CurveShape, PassageSignal, Plan, RearDelay, Recording, Scenario, Signal, Slave, Stop, Table, Track, Value};
 use crate::track::line::Component;
 use crate::track::{Passage, Wheelset};
 
@@ -114,14 +114,18 @@ struct Drive {
     signals: Vec<Box<dyn Signal>>,
     curve_window: Option<(f64, f64)>,
     default_stop: Option<f64>,
+    /// The vehicle on its track (the front wheelset's distance, its inputs).
+    passage: Option<Arc<Passage>>,
 }
 
 /// `rear_offset`: how far the rear wheelset is behind the front [m] (2 l_wx).
 /// The track inputs come from [`crate::track::Passage`], as in TrackLine.fmu.
 fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f64) -> Result<Drive, RunError> {
-    let mut d = Drive { inputs: Vec::new(), signals: Vec::new(), curve_window: None, default_stop: None };
+    let mut d = Drive { inputs: Vec::new(), signals: Vec::new(), curve_window: None, default_stop: None, passage: None };
     let by_harness = scenario.rear_delay == RearDelay::Harness;
     if let Some(track) = &scenario.track {
+        // The front wheelset at `start + V t − offset`, as in TrackLine.fmu.
+        let passage = Arc::new(Passage::new(track.clone(), speed, scenario.offset, rear_offset));
         // Which inputs the track drives: a straight record only the lateral ones.
         let components: &[(usize, Component)] = match track {
             Track::Curve { entry, ramp, hold, .. } => {
@@ -132,8 +136,8 @@ fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f6
                 d.default_stop = Some(shape.end() + delay + 3.0);
                 &[(1, Component::Curvature), (2, Component::Cant)]
             }
-            Track::Line { line, start, .. } => {
-                d.default_stop = Some((line.length() - start) / speed);
+            Track::Line { line, .. } => {
+                d.default_stop = Some((line.length() - passage.distance(0.0)) / speed);
                 &[(0, Component::Lateral), (1, Component::Curvature), (2, Component::Cant)]
             }
             Track::Straight { record, .. } => {
@@ -142,7 +146,6 @@ fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f6
                 &[(0, Component::Lateral)]
             }
         };
-        let passage = Arc::new(Passage::new(track.clone(), speed, 0.0, rear_offset));
         let mut add = |names: &[&str; 3], wheelset: Wheelset| {
             for &(i, component) in components {
                 d.inputs.push(names[i].to_string());
@@ -153,6 +156,7 @@ fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f6
         if by_harness {
             add(&REAR, Wheelset::Rear);
         }
+        d.passage = Some(passage);
     }
     for (name, table) in &scenario.inputs {
         if d.inputs.iter().any(|n| n == name) {
@@ -215,12 +219,12 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
         None => drive.default_stop.or(desc.default_experiment.stop_time).ok_or_else(|| RunError::BadInput("the scenario has no stop and the FMU no DefaultExperiment stopTime".into()))?,
     };
     let mut steps = (stop / step).round().max(1.0) as usize;
-    if let Some(Track::Line { line, start, .. }) = &scenario.track {
+    if let (Some(Track::Line { line, .. }), Some(passage)) = (&scenario.track, &drive.passage) {
         // By default the run ends at the last communication point on the line.
-        if scenario.stop.is_none() && steps > 1 && start + speed * steps as f64 * step > line.length() {
+        if scenario.stop.is_none() && steps > 1 && passage.distance(steps as f64 * step) > line.length() {
             steps -= 1;
         }
-        let end = start + speed * steps as f64 * step;
+        let end = passage.distance(steps as f64 * step);
         if !line.repeats() && end > line.length() + 0.5 * speed * step + 1e-9 {
             return Err(RunError::BadInput(format!(
                 "stop: the run would end at {end} m, beyond the end of the line at {} m; stop earlier, or give \"repeat\": true in the track",
@@ -253,7 +257,7 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
     slave.instance.terminate().map_err(classify)?;
     let fmu_warnings: Vec<String> = slave.instance.log_messages().iter().filter(|m| m.level == log::Level::Warn).map(|m| m.text.clone()).collect();
     let mut recording = recording;
-    let assessed = if vehicle && speed > 0.0 { Some(add_distance_columns(scenario, &mut recording, speed, step)) } else { None };
+    let assessed = if vehicle && speed > 0.0 { Some(add_distance_columns(drive.passage.as_deref(), speed, scenario.offset, &mut recording, step)) } else { None };
     let wall_time = began.elapsed();
 
     // Each warning once: the critical-speed one is also in the instance's log (it was logged under the run's name).
@@ -285,36 +289,22 @@ struct Assessed {
     sample_rate: f64,
 }
 
-/// Adds `distance` (front wheelset [m]) first; on a line the front inputs
-/// `track1.y`, `track1.curvature`, `track1.cant` after it; and
-/// `comfort.Cy` (EN 12299 continuous comfort) when `carbody.ay` is recorded.
-fn add_distance_columns(scenario: &Scenario, rec: &mut Recording, speed: f64, step: f64) -> Assessed {
-    let start = match &scenario.track {
-        Some(Track::Line { start, .. } | Track::Straight { start, .. }) => *start,
-        _ => 0.0,
-    };
-    // The same expression as the line signals, so the columns are the inputs to the bit.
-    let distance: Vec<f64> = rec.time.iter().map(|t| start + speed * t).collect();
+/// Adds `distance` (front wheelset [m]) first; the front inputs
+/// `track1.y`, `track1.curvature`, `track1.cant` after it (a straight record: only
+/// `track1.y`); and `comfort.Cy` (EN 12299 continuous comfort) when `carbody.ay` is recorded.
+fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec: &mut Recording, step: f64) -> Assessed {
+    // The passage's own numbers, so the columns are the inputs to the bit.
+    let distance: Vec<f64> = rec.time.iter().map(|&t| passage.map_or(speed * t - offset, |p| p.distance(t))).collect();
     rec.insert_column(0, "distance", "m", &distance);
-    // A curve's and a straight record's front inputs too, for the figure's track panel.
-    let front: Vec<(&str, &str, Box<dyn Signal>)> = match &scenario.track {
-        Some(Track::Curve { radius, cant, entry, ramp, hold }) => {
-            let shape = CurveShape { entry: *entry, ramp: *ramp, hold: *hold };
-            vec![("track1.curvature", "1/m", Box::new(Scaled { shape, amplitude: 1.0 / radius, delay: 0.0 })), ("track1.cant", "rad", Box::new(Scaled { shape, amplitude: *cant, delay: 0.0 }))]
-        }
-        Some(Track::Straight { record, start, .. }) => vec![("track1.y", "m", Box::new(RecordSignal::new(Arc::clone(record), speed, *start, 0.0)))],
-        _ => Vec::new(),
-    };
-    for (i, (name, unit, signal)) in front.into_iter().enumerate() {
-        if rec.index(name).is_none() {
-            let v: Vec<f64> = rec.time.iter().map(|t| signal.value(*t)).collect();
-            rec.insert_column(1 + i, name, unit, &v);
-        }
-    }
-    if let Some(Track::Line { line, .. }) = &scenario.track {
-        for (i, (c, name, unit)) in [(Component::Lateral, "track1.y", "m"), (Component::Curvature, "track1.curvature", "1/m"), (Component::Cant, "track1.cant", "rad")].into_iter().enumerate() {
+    if let Some(passage) = passage {
+        let components: &[(Component, &str, &str)] = match passage.track {
+            Track::Curve { .. } => &[(Component::Curvature, "track1.curvature", "1/m"), (Component::Cant, "track1.cant", "rad")],
+            Track::Straight { .. } => &[(Component::Lateral, "track1.y", "m")],
+            Track::Line { .. } => &[(Component::Lateral, "track1.y", "m"), (Component::Curvature, "track1.curvature", "1/m"), (Component::Cant, "track1.cant", "rad")],
+        };
+        for (i, &(c, name, unit)) in components.iter().enumerate() {
             if rec.index(name).is_none() {
-                let v: Vec<f64> = distance.iter().map(|x| line.component_at(c, *x)).collect();
+                let v: Vec<f64> = rec.time.iter().map(|&t| passage.component(Wheelset::Front, c, t)).collect();
                 rec.insert_column(1 + i, name, unit, &v);
             }
         }
@@ -419,6 +409,7 @@ fn summarise(
         "fmu": { "path": fmu.source().display().to_string(), "modelName": fmu.model_name(), "guid": fmu.description().guid },
         "parameters": params,
         "track": source,
+        "offset": scenario.offset,
         "rearDelay": match scenario.rear_delay { RearDelay::Harness => "harness", RearDelay::Fmu => "fmu" },
         "inputDerivatives": derivatives,
         "step": step,

@@ -8,7 +8,9 @@ nothing to do with the numbers, and these helpers take them out of the compariso
   the string "false" would become true);
 - its connectors start at 0.0, so on the first step every connected input is 0 whatever its
   source's initial output: `simulate_ssp_from_initial_outputs` gives the first step the
-  sources' outputs after initialisation, as railsim does;
+  sources' initial outputs, each input set from its source until they agree (one sweep per
+  component, so that outputs feeding through from inputs are up to date), as railsim does
+  in Initialization Mode;
 - it labels a step's results with the step's START time and has no t = 0 row: its row i is
   railsim's row i + 1 (`compare`);
 - it cannot set String parameters (TrackLine's `track`): `simulate_ssp_from_initial_outputs`
@@ -73,11 +75,13 @@ def simulate_ssp_from_initial_outputs(ssp: Path, **kwargs):
         nonlocal initial
         if initial is None:   # before any component has stepped
             initial = {}
-            for c in components.values():
-                for connector in c.connectors:
-                    if connector.kind == "input" and connector.path in sources:
-                        src, port = sources[connector.path]
-                        initial[connector.path] = fmpy_sim.get_value(components[src], port)
+            for _ in components:
+                for c in components.values():
+                    for connector in c.connectors:
+                        if connector.kind == "input" and connector.path in sources:
+                            src, port = sources[connector.path]
+                            initial[connector.path] = fmpy_sim.get_value(components[src], port)
+                            fmpy_sim.set_value(c, connector.name, initial[connector.path])
         if component.name not in started:
             started.add(component.name)
             for connector in component.connectors:

@@ -212,10 +212,12 @@ def bind_root(ssp: Path, bindings: dict, out: Path) -> Path:
     return out
 
 
-def standalone_car(tmp_path: Path, start: float, stop: float):
-    """`railsim run` of the vehicle on track110 from `start` m at 31 m/s, inputs held over
-    each 1 ms step (as the fixed-step master holds them), the rear wheelset 2 lwx behind."""
-    scenario = {"name": "car", "speed": 31, "step": 0.001, "stop": {"time": stop},
+def standalone_car(tmp_path: Path, offset: float, stop: float):
+    """`railsim run` of the vehicle on track110 from 37 m at 31 m/s, `offset` m behind the
+    train's head (TrackLine's own form, start + V t - offset), inputs held over each 1 ms
+    step (as the fixed-step master holds them), the rear wheelset 2 lwx behind."""
+    start = 37.0
+    scenario = {"name": "car", "speed": 31, "offset": offset, "step": 0.001, "stop": {"time": stop},
                 "track": {"type": "straight", "standin": "track110", "start": start},
                 "rearDelay": "harness", "inputDerivatives": False}
     tmp_path.mkdir(parents=True, exist_ok=True)
@@ -234,12 +236,12 @@ UNCOUPLED = {f"coupler{c}.{p}": 0.0 for c in ("12", "23") for p in ("stiffness",
 
 
 def train_against_standalone_runs(tmp_path, ssp, algorithm, stop=3.0):
-    """Car k's outputs in the train and in a standalone run from 37 - 14 (k - 1) m, for
+    """Car k's outputs in the train and in a standalone run 14 (k - 1) m behind the head, for
     each car: (name, in the train, standalone) for every output both record."""
     header, train = railsim_system(RAILSIM, ssp, tmp_path / "train", "--algorithm", algorithm, "--stop", repr(stop))
     pairs = []
     for k in (1, 2, 3):
-        car_header, car = standalone_car(tmp_path / f"car{k}", 37.0 - 14.0 * (k - 1), stop)
+        car_header, car = standalone_car(tmp_path / f"car{k}", 14.0 * (k - 1), stop)
         assert car.shape[0] == train.shape[0]
         assert np.array_equal(car[:, 0], train[:, 0])
         # the car's outputs (the system's CSV also has its inputs, as their sources' values)
@@ -247,13 +249,6 @@ def train_against_standalone_runs(tmp_path, ssp, algorithm, stop=3.0):
         assert {"carbody.y", "carbody.ay", "carbody.ayRms", "Tgamma"} <= set(names), names
         for n in names:
             ours, theirs = train[:, header.index(f"car{k}.{n}")], car[:, car_header.index(n)]
-            if n == "Tgamma" and algorithm == "jacobi":
-                # railsim run sets the track inputs before the vehicle leaves initialisation;
-                # the Jacobi master exchanges signals from the first step on (Gauss-Seidel
-                # brings feedthrough outputs up to date first): Tγ, direct feedthrough of
-                # the track inputs, is recorded at t = 0 for zero inputs.
-                assert ours[0] != theirs[0]
-                ours, theirs = ours[1:], theirs[1:]
             pairs.append((f"car{k}.{n}", ours, theirs))
     # the cars see different track: the comparison is not of equal signals
     ay = [train[:, header.index(f"car{k}.carbody.ay")] for k in (1, 2, 3)]
@@ -261,27 +256,20 @@ def train_against_standalone_runs(tmp_path, ssp, algorithm, stop=3.0):
     return pairs
 
 
-def test_three_car_train_without_couplers_is_three_standalone_runs(tmp_path, algorithm="jacobi"):
-    """Coupler stiffness and damping 0, and each car's TrackLine given its own start
-    (37 - 14 (k - 1) m, offset 0, so that it computes the distance as railsim run does):
-    under Jacobi every car is bit for bit a standalone `railsim run` of the vehicle.
+def test_three_car_train_without_couplers_is_three_standalone_runs(tmp_path):
+    """The shipped train (TrackLine offsets 0, 14, 28 m, the head 37 m in) with coupler
+    stiffness and damping 0: under Jacobi every car is bit for bit a standalone `railsim run`
+    of the vehicle with the same "offset", every output and every row, t = 0 included (the
+    master passes the TrackLines' initial outputs to the vehicles in Initialization Mode, as
+    railsim run sets the track inputs before the vehicle leaves it: Tγ at t = 0, direct
+    feedthrough of the track, agrees too).
     (Gauss-Seidel steps the TrackLines first and holds their new values, the track at the
     step's end, over the step: a different, equally first-order, discretisation.)"""
-    own_starts = {f"track{k}.track": json.dumps({"type": "straight", "standin": "track110", "start": 37 - 14 * (k - 1)}) for k in (1, 2, 3)}
-    own_starts.update({f"track{k}.offset": 0.0 for k in (1, 2, 3)})
-    ssp = bind_root(shipped("ThreeCarTrain"), {**UNCOUPLED, **own_starts}, tmp_path / "free.ssp")
-    for name, ours, theirs in train_against_standalone_runs(tmp_path, ssp, algorithm):
-        assert np.array_equal(ours, theirs), f"{name}: max difference {np.max(np.abs(ours - theirs))}"
-
-
-def test_three_car_train_with_offsets_and_without_couplers_is_standalone_runs_to_rounding(tmp_path):
-    """The shipped train (offsets 0, 14, 28 m, the head 37 m in), couplers 0: the trailing
-    cars' distance start + V t - offset rounds differently from a standalone run's
-    (start - offset) + V t, so they agree to rounding (1e-12 relative), not bit for bit."""
     ssp = bind_root(shipped("ThreeCarTrain"), UNCOUPLED, tmp_path / "free.ssp")
-    for name, ours, theirs in train_against_standalone_runs(tmp_path, ssp, "jacobi"):
-        scale = max(float(np.max(np.abs(theirs))), 1e-300)
-        assert np.max(np.abs(ours - theirs)) <= 1e-12 * scale, name
+    pairs = train_against_standalone_runs(tmp_path, ssp, "jacobi")
+    assert any(name == "car3.Tgamma" and theirs[0] != 0.0 for name, _, theirs in pairs)
+    for name, ours, theirs in pairs:
+        assert np.array_equal(ours, theirs), f"{name}: max difference {np.max(np.abs(ours - theirs))}"
 
 
 def test_couplers_change_the_train(tmp_path):

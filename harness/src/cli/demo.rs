@@ -33,6 +33,7 @@ fn scenario(name: &str, parameters: Vec<(String, Value)>, track: Track, stop: Op
         name: name.into(),
         fmu: None,
         speed: Some(31.0),
+        offset: 0.0,
         parameters,
         track: Some(track),
         inputs: Vec::new(),

@@ -125,6 +125,7 @@ fn time_domain_j5(fmu: &Fmu, track: &StandIn, p: &Parameters) -> Result<f64, Fai
         name: format!("j5-{}", std::thread::current().name().unwrap_or("worker")),
         fmu: None,
         speed: Some(p.speed()),
+        offset: 0.0,
         parameters,
         track: Some(Track::Straight { record, start: 0.0, source: track.name.into() }),
         inputs: Vec::new(),

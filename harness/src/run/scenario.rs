@@ -20,6 +20,9 @@ struct ScenarioFile {
     fmu: Option<PathBuf>,
     /// Forward speed [m/s]; sets the FMU parameter `V`.
     speed: Option<f64>,
+    /// How far behind the train's head this vehicle runs [m], TrackLine.fmu's `offset`:
+    /// the front wheelset is at `track.start + speed t − offset`.
+    offset: Option<f64>,
     #[serde(default)]
     parameters: BTreeMap<String, Value>,
     track: Option<TrackSpec>,
@@ -143,6 +146,8 @@ pub struct Scenario {
     pub name: String,
     pub fmu: Option<PathBuf>,
     pub speed: Option<f64>,
+    /// How far behind the train's head the vehicle runs [m] (TrackLine.fmu's `offset`).
+    pub offset: f64,
     pub parameters: Vec<(String, Value)>,
     pub track: Option<Track>,
     pub inputs: Vec<(String, Vec<(f64, f64)>)>,
@@ -219,6 +224,10 @@ impl Scenario {
                 return Err(err("speed", format!("{v} m/s is not allowed: the speed must be positive and finite")));
             }
         }
+        let offset = raw.offset.unwrap_or(0.0);
+        if !offset.is_finite() {
+            return Err(err("offset", format!("{offset} m is not allowed: the offset must be finite")));
+        }
         if let Some(h) = raw.step {
             if !(h > 0.0 && h.is_finite()) {
                 return Err(err("step", format!("{h} s is not allowed: the communication step must be positive and finite")));
@@ -277,7 +286,7 @@ impl Scenario {
                 Some(Value::Number(v)) => Some(*v),
                 _ => None,
             });
-            check_length(track, stop, speed).map_err(|(p, m)| err(p, m))?;
+            check_length(track, offset, stop, speed).map_err(|(p, m)| err(p, m))?;
         }
         let assess = match raw.assess {
             None => None,
@@ -312,6 +321,7 @@ impl Scenario {
             name: raw.name.unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into())),
             fmu: raw.fmu.map(resolve),
             speed: raw.speed,
+            offset,
             parameters: raw.parameters.into_iter().collect(),
             track,
             inputs,
@@ -328,10 +338,10 @@ impl Scenario {
 
 /// `stop` within the track's length (a line's, a straight record's), else
 /// the path and the message naming both lengths.
-fn check_length(track: &Track, stop: Stop, speed: Option<f64>) -> Result<(), (&'static str, String)> {
+fn check_length(track: &Track, offset: f64, stop: Stop, speed: Option<f64>) -> Result<(), (&'static str, String)> {
     let (end, start, what) = match track {
-        Track::Line { line, start, .. } => (line.length(), *start, "the line"),
-        Track::Straight { record, start, .. } => (record.span().1, *start, "the record"),
+        Track::Line { line, start, .. } => (line.length(), *start - offset, "the line"),
+        Track::Straight { record, start, .. } => (record.span().1, *start - offset, "the record"),
         Track::Curve { .. } => return Ok(()),
     };
     let (path, run) = match (stop, track) {

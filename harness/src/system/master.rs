@@ -161,11 +161,21 @@ pub fn prepare(w: &Wiring, settings: &Settings) -> Result<Running, SystemError> 
             bools: Vec::new(),
         });
     }
+    // FMI 2.0 (4.2.4): in Initialization Mode the master sets the inputs and gets the
+    // outputs until they agree, so that an FMU starts from its connected inputs (an output
+    // that feeds through, an actuator lag starting in equilibrium) as it would from a
+    // standalone master's. One sweep in the connection graph's order does it for every
+    // system without an algebraic loop, whatever the algorithm of the steps.
+    let at_start = |e| SystemError::from_fmi(Some(settings.start), None, e);
+    for &c in &graph::gauss_seidel_order(w) {
+        nodes[c].set_initial_inputs(&slots).map_err(at_start)?;
+        nodes[c].get_outputs(&mut slots).map_err(at_start)?;
+    }
     for node in &mut nodes {
         node.instance.exit_initialization_mode().map_err(|e| SystemError::from_fmi(None, None, e))?;
     }
     for node in &mut nodes {
-        node.get_outputs(&mut slots).map_err(|e| SystemError::from_fmi(Some(settings.start), None, e))?;
+        node.get_outputs(&mut slots).map_err(at_start)?;
     }
     for &(pi, qi, slot) in &unconnected {
         let name = &w.parts[pi].ports[qi].name;
@@ -175,15 +185,6 @@ pub fn prepare(w: &Wiring, settings: &Settings) -> Result<Running, SystemError> 
             Value::Boolean(b) => f64::from(u8::from(b)),
             Value::String(_) => 0.0,
         };
-    }
-    if settings.algorithm == Algorithm::GaussSeidel {
-        // Outputs that feed through are brought up to date with their inputs, in order.
-        let copy = slots.clone();
-        for &c in &order {
-            let node = &mut nodes[c];
-            node.set_inputs(&slots, &slots, &copy, settings.step, true, true).map_err(|e| SystemError::from_fmi(Some(settings.start), None, e))?;
-            node.get_outputs(&mut slots).map_err(|e| SystemError::from_fmi(Some(settings.start), None, e))?;
-        }
     }
     // Columns: each component's connectors in SSD order, then the system's.
     let (mut columns, mut names, mut units) = (Vec::new(), Vec::new(), Vec::new());

@@ -80,6 +80,14 @@ impl Node {
         Ok(())
     }
 
+    /// Sets the inputs, held, from the slots' values (in Initialization Mode: no derivatives).
+    pub(super) fn set_initial_inputs(&mut self, slots: &[f64]) -> Result<(), FmiError> {
+        let derivatives = std::mem::replace(&mut self.derivatives, false);
+        let set = self.set_inputs(slots, slots, slots, 1.0, true, true);
+        self.derivatives = derivatives;
+        set
+    }
+
     /// Reads the outputs into their slots.
     pub(super) fn get_outputs(&mut self, slots: &mut [f64]) -> Result<(), FmiError> {
         for (g, t) in self.outputs.iter().zip(TYPES) {
