@@ -22,6 +22,7 @@ pub mod instance;
 mod logger;
 pub mod model;
 pub mod package;
+pub mod platform;
 mod resource;
 pub mod snapshot;
 pub mod state;

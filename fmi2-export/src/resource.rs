@@ -19,7 +19,18 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
     if !path.starts_with('/') {
         return Err(format!("'{uri}' is not an absolute file URI"));
     }
-    Ok(PathBuf::from(percent_decode(path)?))
+    let path = percent_decode(path)?;
+    // On Windows `file:///C:/dir` is the path `C:/dir`, not `/C:/dir`.
+    match drive_path(&path) {
+        Some(drive) if cfg!(windows) => Ok(PathBuf::from(drive)),
+        _ => Ok(PathBuf::from(path)),
+    }
+}
+
+/// `C:/dir` of a URI path `/C:/dir` (a drive letter after the leading slash).
+fn drive_path(path: &str) -> Option<&str> {
+    let b = path.as_bytes();
+    (b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':').then(|| &path[1..])
 }
 
 fn percent_decode(s: &str) -> Result<String, String> {
@@ -56,5 +67,7 @@ mod tests {
         assert!(resource_path("file://server/share").is_err());
         assert!(resource_path("file:///bad%zz").is_err());
         assert!(resource_path("file:relative").is_err());
+        assert_eq!(drive_path("/C:/Users/me/resources"), Some("C:/Users/me/resources"));
+        assert_eq!(drive_path("/tmp/x"), None);
     }
 }

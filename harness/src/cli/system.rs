@@ -177,24 +177,26 @@ fn fmpy_ssp(python: &Path, ssp: &Path, stop: f64, step: f64) -> Result<f64, Stri
     String::from_utf8_lossy(&out.stdout).trim().lines().last().and_then(|l| l.parse().ok()).ok_or_else(|| "fmpy printed no time".into())
 }
 
-/// The systems to bench: those given, else every `target/ssp/*.ssp`.
-fn bench_systems(given: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
+/// The systems to bench, each with whether fmpy.ssp runs it too: those given (all against
+/// fmpy), else every `target/ssp/*.ssp`, fmpy on ActiveSkyhook only (its run of the
+/// three-car train takes minutes).
+fn bench_systems(given: &[PathBuf]) -> Result<Vec<(PathBuf, bool)>, Failure> {
     if !given.is_empty() {
-        return Ok(given.to_vec());
+        return Ok(given.iter().map(|p| (p.clone(), true)).collect());
     }
     let mut found: Vec<PathBuf> = std::fs::read_dir("target/ssp").into_iter().flatten().flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|x| x == "ssp")).collect();
     found.sort();
     if found.is_empty() {
         return Err(Failure::bad_input("bench --systems: no systems in target/ssp/; give them with --ssp FILE.ssp"));
     }
-    Ok(found)
+    Ok(found.into_iter().map(|p| { let with_fmpy = p.file_stem().is_some_and(|s| s == "ActiveSkyhook"); (p, with_fmpy) }).collect())
 }
 
-/// `railsim bench --systems`: each system through railsim's Jacobi master and through
-/// fmpy.ssp, in the same run, with the SSD's (or the given) stop time and step.
+/// `railsim bench --systems`: each system through railsim's Jacobi master (and through
+/// fmpy.ssp, in the same run), with the SSD's (or the given) stop time and step.
 pub fn bench(given: &[PathBuf], stop: Option<f64>, step: Option<f64>, python: &Path) -> Result<(), Failure> {
-    println!("railsim bench --systems: railsim system --algorithm jacobi vs fmpy.ssp.simulate_ssp (both: unpack, instantiate, run)");
-    for ssp in bench_systems(given)? {
+    println!("railsim bench --systems: railsim system --algorithm jacobi vs fmpy.ssp.simulate_ssp (both: unpack, instantiate, run, results in memory)");
+    for (ssp, with_fmpy) in bench_systems(given)? {
         let began = Instant::now();
         let system = System::open(&ssp)?;
         let settings = settings(&system, Algorithm::Jacobi, step, stop, false)?;
@@ -202,17 +204,25 @@ pub fn bench(given: &[PathBuf], stop: Option<f64>, step: Option<f64>, python: &P
         drop(system);
         let ours = began.elapsed().as_secs_f64();
         let simulated = settings.stop - settings.start;
+        let steps = outcome.recording.len() - 1;
+        let loop_time = outcome.loop_time.as_secs_f64();
+        println!("  {}: {} components, {steps} steps of {} s, {} columns", ssp.display(), outcome.order.len(), settings.step, outcome.recording.width());
         println!(
-            "  {}: {} components, {} steps of {} s, {} columns",
-            ssp.display(),
-            outcome.order.len(),
-            outcome.recording.len() - 1,
-            settings.step,
-            outcome.recording.width()
+            "    railsim: {ours:>8.3} s  ({:.1}x real time; the loop alone {loop_time:.3} s, {:.2} us/step)",
+            simulated / ours,
+            1e6 * loop_time / steps.max(1) as f64
         );
-        println!("    railsim: {ours:>8.3} s  ({:.1}x real time; the loop alone {:.3} s)", simulated / ours, outcome.loop_time.as_secs_f64());
+        if !with_fmpy {
+            println!("    fmpy.ssp: not run (minutes; give --ssp {} to measure it)", ssp.display());
+            continue;
+        }
         match fmpy_ssp(python, &ssp, settings.stop, settings.step) {
-            Ok(theirs) => println!("    fmpy.ssp:{theirs:>8.3} s  ({:.1}x real time)   fmpy/railsim = {:.1}", simulated / theirs, theirs / ours),
+            Ok(theirs) => println!(
+                "    fmpy.ssp:{theirs:>8.3} s  ({:.1}x real time, {:.1} us/step)   fmpy/railsim = {:.1}  (goal >= 20)",
+                simulated / theirs,
+                1e6 * theirs / steps.max(1) as f64,
+                theirs / ours
+            ),
             Err(e) => println!("    fmpy.ssp not measured: {e}"),
         }
     }
