@@ -212,6 +212,32 @@ fn the_rear_wheelset_runs_exactly_2_lwx_behind() {
     }
 }
 
+/// `"offset"` (TrackLine.fmu's): the front wheelset at `start + V t − offset`, that very
+/// expression, the inputs the line's at that distance, the default stop at the line's end.
+#[test]
+fn an_offset_runs_the_vehicle_behind_in_trackline_s_form() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = r#"{ "name": "behind", "speed": 20, "offset": 14, "step": 0.002, "outputs": ["wheelset1.y"],
+        "track": { "type": "line", "start": 40, "geometry": [ {"straight": 15}, {"transition": 30, "radius": -500, "cant": 0.08}, {"curve": 80, "radius": -500, "cant": 0.08} ] } }"#;
+    let out = run(dir.path(), &[("behind.json", json.to_string())]);
+    let csv = Csv::read(&out.join("behind.csv"));
+    let line = line_of(json);
+    let (distance, time) = (csv.col("distance"), csv.col("time"));
+    for (x, t) in distance.iter().zip(&time) {
+        assert_eq!(*x, 40.0 + 20.0 * t - 14.0, "t = {t}");
+    }
+    for (x, k) in distance.iter().zip(csv.col("track1.curvature")) {
+        assert_eq!(line.at(*x).curvature, k);
+    }
+    // From 26 m to the last communication point on the 125 m line.
+    let last = *distance.last().unwrap();
+    assert!(last <= 125.0 && last > 125.0 - 20.0 * 0.002, "{last}");
+    assert_eq!(summary(&out, "behind")["offset"], 14.0);
+    // A stop beyond the end counts the offset too: 60 m from 50 m passes 100 m.
+    let ahead = write(dir.path(), "ahead.json", r#"{ "speed": 20, "offset": -50, "track": { "type": "line", "geometry": [ {"straight": 100} ] }, "stop": {"time": 3} }"#);
+    check_refusal(&ahead, "the run goes 60 m from 50 m");
+}
+
 #[test]
 fn the_fade_in_starts_from_zero_and_j5_leaves_it_out() {
     let dir = tempfile::tempdir().unwrap();
