@@ -1,7 +1,8 @@
 //! Packages `TwoAxleRailVehicle.fmu`: the generated `modelDescription.xml` and
-//! documentation, and the built shared library under `binaries/linux64/`.
+//! documentation, and the built shared library under `binaries/<platform>/`
+//! (the one its header names), merged with `--binaries DIR|FMU` built elsewhere.
 //!
-//! `package-fmu --binary target/release/libTwoAxleRailVehicle.so --out target/fmu/TwoAxleRailVehicle.fmu`
+//! `package-fmu --binary target/release/libTwoAxleRailVehicle.so [--binaries win/TwoAxleRailVehicle.fmu] --out target/fmu/TwoAxleRailVehicle.fmu`
 
 use std::process::ExitCode;
 
