@@ -29,6 +29,6 @@ pub mod vehicle;
 pub use derived::Derived;
 pub use inputs::{Inputs, Ports, Track, INPUT_NAMES, NP, NU, N_INPUTS};
 pub use outputs::{BodyMotion, Outputs, PointMotion, Wheel, Wheelset};
-pub use params::{LateralLayout, LongitudinalLayout, Param, ParamInfo, ParameterError, Parameters, Range};
+pub use params::{finite_encoding, is_rigid, LateralLayout, LongitudinalLayout, Param, ParamInfo, ParameterError, Parameters, Range, RIGID};
 pub use simulator::{Simulator, SimulatorState, StepError};
 pub use vehicle::{AssemblyError, Vehicle};

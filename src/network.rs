@@ -1,10 +1,12 @@
 //! Suspension networks (MODEL.md, Fig. 3): a static spring in parallel with an
 //! optional parallel inerter and a series branch spring–damper–inerter.
 //!
-//! A series element may be rigid (`+∞`); the branch is then built without it,
+//! A series element may be rigid ([`RIGID`](crate::params::RIGID) or more, `+∞` included); the branch is then built without it,
 //! so the reductions Ly3 → Ly1, Ly5 → Ly3, Lx2 → Lx1 … are exact by
 //! construction, not by a large number. A zero damper, spring or inerter in a
 //! series branch carries no force, so the branch is open.
+
+use crate::params::is_rigid;
 
 /// The series branch of a strut, classified by which of its elements are rigid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,12 +24,13 @@ pub enum SeriesBranch {
 }
 
 impl SeriesBranch {
-    /// The chain spring `k` – damper `c` – inerter `b`; `k` and `b` may be `+∞`.
+    /// The chain spring `k` – damper `c` – inerter `b`; `k` and `b` are rigid
+    /// at [`RIGID`](crate::params::RIGID) or more (`+∞` included).
     pub fn new(k: f64, c: f64, b: f64) -> SeriesBranch {
         if k == 0.0 || c == 0.0 || b == 0.0 {
             return SeriesBranch::Open;
         }
-        match (k.is_infinite(), b.is_infinite()) {
+        match (is_rigid(k), is_rigid(b)) {
             (true, true) => SeriesBranch::Damper { c },
             (false, true) => SeriesBranch::SpringDamper { k, c },
             (true, false) => SeriesBranch::DamperInerter { c, b },

@@ -95,19 +95,42 @@ impl fmt::Display for LongitudinalLayout {
     }
 }
 
-/// The set of values a parameter may take.
+/// A series element (`ksy`, `bsy`, `ksx`) of this value or more is rigid: the
+/// network is built without it. `+∞` is rigid too, but importers refuse a
+/// non-finite value (OMSimulator: "getReal returned ±inf"), so the FMU
+/// declares `0 ≤ v ≤ RIGID` and starts at `RIGID`; far beyond any real
+/// suspension (1e30 N/m, 1e30 kg), it is easy to say and exactly rigid.
+pub const RIGID: f64 = 1e30;
+
+/// Whether a series element's value stands for a rigid element.
+pub fn is_rigid(v: f64) -> bool {
+    v >= RIGID
+}
+
+/// A parameter's value as the FMU shows it: `+∞` (rigid) as [`RIGID`], the
+/// rest as is.
+pub fn finite_encoding(v: f64) -> f64 {
+    if v == f64::INFINITY {
+        RIGID
+    } else {
+        v
+    }
+}
+
+/// The set of values a parameter may take. Bounds are inclusive, as FMI 2.0
+/// reads `min` and `max`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
-    /// `0 < v < ∞`
-    Positive,
+    /// `lo ≤ v < ∞`: a quantity that must be positive, `lo` its smallest accepted value.
+    AtLeast(f64),
     /// `0 ≤ v < ∞`
     NonNegative,
-    /// `0 ≤ v ≤ +∞`: a series element, `+∞` meaning rigid.
+    /// `0 ≤ v ≤ +∞`: a series element, [`RIGID`] or more (or `+∞`) meaning rigid.
     NonNegativeOrInfinite,
     /// any finite value
     Finite,
-    /// `lo ≤ v < hi`
-    HalfOpen(f64, f64),
+    /// `lo ≤ v ≤ hi`
+    Closed(f64, f64),
     /// an integer in `lo..=hi`
     Integer(i64, i64),
 }
@@ -118,11 +141,11 @@ impl Range {
             return false;
         }
         match self {
-            Range::Positive => v > 0.0 && v.is_finite(),
+            Range::AtLeast(lo) => v >= lo && v.is_finite(),
             Range::NonNegative => v >= 0.0 && v.is_finite(),
             Range::NonNegativeOrInfinite => v >= 0.0,
             Range::Finite => v.is_finite(),
-            Range::HalfOpen(lo, hi) => v >= lo && v < hi,
+            Range::Closed(lo, hi) => v >= lo && v <= hi,
             Range::Integer(lo, hi) => v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64,
         }
     }
@@ -136,11 +159,11 @@ impl Range {
 impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Range::Positive => f.write_str("0 < value < inf"),
+            Range::AtLeast(lo) => write!(f, "{lo:?} <= value < inf"),
             Range::NonNegative => f.write_str("0 <= value < inf"),
-            Range::NonNegativeOrInfinite => f.write_str("0 <= value <= +inf (+inf = rigid)"),
+            Range::NonNegativeOrInfinite => write!(f, "0 <= value <= +inf ({RIGID:?} or more = rigid)"),
             Range::Finite => f.write_str("any finite value"),
-            Range::HalfOpen(lo, hi) => write!(f, "{lo} <= value < {hi}"),
+            Range::Closed(lo, hi) => write!(f, "{lo:?} <= value <= {hi:?}"),
             Range::Integer(lo, hi) => write!(f, "an integer from {lo} to {hi}"),
         }
     }
@@ -234,34 +257,40 @@ impl Param {
         Param::CarbodyHalfLength,
     ];
 
+    /// Quantities that must be positive declare their smallest accepted value
+    /// (FMI 2.0 has no exclusive bound): 0.1 m/s, 1 kg, 1 kg.m2, 1 mm, 1 N and
+    /// 1e6 Pa are below any vehicle yet keep the state-space matrices finite
+    /// (at 0 the mass matrix is singular, the creep damping f/V infinite and
+    /// the contact patch void). `nu = 0.5` (incompressible) is accepted: the
+    /// Hertz patch needs only `1 - nu^2 > 0`.
     pub fn info(self) -> ParamInfo {
         use Range::*;
         const INF: f64 = f64::INFINITY;
         match self {
             Param::LateralLayout => info("lateralLayout", "", Integer(1, 6), 1.0, "Lateral primary suspension layout Ly1..Ly6"),
             Param::LongitudinalLayout => info("longitudinalLayout", "", Integer(1, 2), 1.0, "Longitudinal primary suspension layout: 1 = Kx || csx, 2 = Hall-Bush Kx || (ksx - csx)"),
-            Param::V => info("V", "m/s", Positive, 31.0, "Vehicle forward speed"),
+            Param::V => info("V", "m/s", AtLeast(0.1), 31.0, "Vehicle forward speed"),
             Param::Ky => info("Ky", "N/m", NonNegative, 2.555e5, "Static lateral stiffness per axlebox"),
             Param::Csy => info("csy", "N.s/m", NonNegative, 1.51e4, "Lateral damping per axlebox"),
-            Param::Ksy => info("ksy", "N/m", NonNegativeOrInfinite, INF, "Lateral series spring per axlebox (Ly3-Ly6; inf = rigid)"),
-            Param::Bsy => info("bsy", "kg", NonNegativeOrInfinite, INF, "Lateral series inerter per axlebox (Ly5, Ly6; inf = rigid)"),
+            Param::Ksy => info("ksy", "N/m", NonNegativeOrInfinite, INF, "Lateral series spring per axlebox (Ly3-Ly6; 1e30 = rigid)"),
+            Param::Bsy => info("bsy", "kg", NonNegativeOrInfinite, INF, "Lateral series inerter per axlebox (Ly5, Ly6; 1e30 = rigid)"),
             Param::Bsyp => info("bsyp", "kg", NonNegative, 0.0, "Lateral parallel inerter per axlebox (Ly2, Ly4, Ly6)"),
             Param::Kx => info("Kx", "N/m", NonNegative, 1e6, "Static longitudinal (yaw) stiffness per axlebox"),
             Param::Csx => info("csx", "N.s/m", NonNegative, 4e3, "Longitudinal damping per axlebox"),
-            Param::Ksx => info("ksx", "N/m", NonNegativeOrInfinite, INF, "Hall-Bush dynamic stiffness per axlebox (Lx2; inf = rigid)"),
-            Param::Mw => info("mw", "kg", Positive, 1.25e3, "Wheelset mass"),
-            Param::Iw => info("Iw", "kg.m2", Positive, 700.0, "Wheelset yaw inertia"),
-            Param::Mv => info("mv", "kg", Positive, 3e4, "Carbody mass"),
-            Param::Iv => info("Iv", "kg.m2", Positive, 5.58e5, "Carbody yaw inertia"),
-            Param::Lx => info("lx", "m", Positive, 1.0, "Semi-lateral spacing of the longitudinal suspension connections"),
-            Param::Lwx => info("lwx", "m", Positive, 4.5, "Half the wheelset spacing"),
-            Param::Lwy => info("lwy", "m", Positive, 0.7, "Half the gauge"),
-            Param::R0 => info("r0", "m", Positive, 0.45, "Nominal wheel rolling radius"),
+            Param::Ksx => info("ksx", "N/m", NonNegativeOrInfinite, INF, "Hall-Bush dynamic stiffness per axlebox (Lx2; 1e30 = rigid)"),
+            Param::Mw => info("mw", "kg", AtLeast(1.0), 1.25e3, "Wheelset mass"),
+            Param::Iw => info("Iw", "kg.m2", AtLeast(1.0), 700.0, "Wheelset yaw inertia"),
+            Param::Mv => info("mv", "kg", AtLeast(1.0), 3e4, "Carbody mass"),
+            Param::Iv => info("Iv", "kg.m2", AtLeast(1.0), 5.58e5, "Carbody yaw inertia"),
+            Param::Lx => info("lx", "m", AtLeast(1e-3), 1.0, "Semi-lateral spacing of the longitudinal suspension connections"),
+            Param::Lwx => info("lwx", "m", AtLeast(1e-3), 4.5, "Half the wheelset spacing"),
+            Param::Lwy => info("lwy", "m", AtLeast(1e-3), 0.7, "Half the gauge"),
+            Param::R0 => info("r0", "m", AtLeast(1e-3), 0.45, "Nominal wheel rolling radius"),
             Param::Lambda => info("lambda", "1", NonNegative, 0.2, "Wheel conicity"),
             Param::Lambda0 => info("lambda0", "1", NonNegative, 0.05, "Base cone profile angle"),
-            Param::N => info("N", "N", Positive, 7.971e4, "Nominal normal force per contact patch"),
-            Param::E => info("E", "Pa", Positive, 2e11, "Young's modulus of steel"),
-            Param::Nu => info("nu", "1", HalfOpen(0.0, 0.5), 0.3, "Poisson's ratio of steel"),
+            Param::N => info("N", "N", AtLeast(1.0), 7.971e4, "Nominal normal force per contact patch"),
+            Param::E => info("E", "Pa", AtLeast(1e6), 2e11, "Young's modulus of steel"),
+            Param::Nu => info("nu", "1", Closed(0.0, 0.5), 0.3, "Poisson's ratio of steel"),
             Param::Ac => info("Ac", "1", Finite, 50.7, "Contact angle constant (epsilon = Ac (lambda - lambda0)); its sign sets the sign of the gravitational stiffness"),
             Param::C11 => info("C11", "1", NonNegative, 1.65, "Longitudinal Kalker coefficient"),
             Param::C22 => info("C22", "1", NonNegative, 1.43, "Lateral Kalker coefficient"),
@@ -271,7 +300,7 @@ impl Param {
             Param::CarbodyHalfLength => info(
                 "carbodyHalfLength",
                 "m",
-                Positive,
+                AtLeast(1e-3),
                 7.0,
                 "Half the carbody length Lc: carbody.front.* and carbody.rear.* act and are measured at x = +Lc and x = -Lc",
             ),

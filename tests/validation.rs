@@ -61,59 +61,55 @@ fn check_class(params: &[Param], bad: &[f64], good: &[f64], range: Range) {
     }
 }
 
-/// The range texts state the bounds: strict for Positive, inclusive for NonNegative, half-open for ν, integers for layouts.
+/// The range texts state the bounds, all inclusive as FMI 2.0 reads min and max.
 #[test]
 fn range_texts_state_the_bounds() {
-    let pos = Range::Positive.to_string();
-    assert!(pos.contains("0 <") && !pos.contains("0 <="), "{pos}");
+    let least = Range::AtLeast(1e-3).to_string();
+    assert!(least.contains("0.001 <="), "{least}");
     assert!(Range::NonNegative.to_string().contains("0 <="));
-    assert!(Range::NonNegativeOrInfinite.to_string().contains("inf"));
-    let nu = Range::HalfOpen(0.0, 0.5).to_string();
-    assert!(nu.contains("0 <=") && nu.contains("< 0.5"), "{nu}");
+    assert!(Range::NonNegativeOrInfinite.to_string().contains("1e30"));
+    let nu = Range::Closed(0.0, 0.5).to_string();
+    assert!(nu.contains("0.0 <=") && nu.contains("<= 0.5"), "{nu}");
     let ly = Range::Integer(1, 6).to_string();
     assert!(ly.contains('1') && ly.contains('6') && ly.contains("integer"), "{ly}");
 }
 
-/// Masses must be positive: mw, mv = 0 or −1 are refused.
-#[test]
-fn non_positive_mass_is_refused() {
-    check_class(&[Param::Mw, Param::Mv], &[0.0, -1.0, -1.25e3], &[1e-3, 1.25e3], Range::Positive);
+/// A quantity that must be positive accepts its smallest value `lo` and refuses
+/// the next double below it, 0 and negatives.
+fn check_at_least(params: &[Param], lo: f64, good: &[f64]) {
+    let below = f64::from_bits(lo.to_bits() - 1);
+    check_class(params, &[below, 0.0, -1.0], &[&[lo][..], good].concat(), Range::AtLeast(lo));
 }
 
-/// Yaw inertias must be positive.
+/// Masses must be positive: at least 1 kg (0 makes the mass matrix singular).
 #[test]
-fn non_positive_inertia_is_refused() {
-    check_class(&[Param::Iw, Param::Iv], &[0.0, -700.0], &[1.0, 5.58e5], Range::Positive);
+fn masses_below_one_kilogram_are_refused() {
+    check_at_least(&[Param::Mw, Param::Mv], 1.0, &[1.25e3]);
 }
 
-/// Lengths must be positive: lx, lwx, lwy.
+/// Yaw inertias: at least 1 kg.m2.
 #[test]
-fn non_positive_length_is_refused() {
-    check_class(&[Param::Lx, Param::Lwx, Param::Lwy], &[0.0, -0.7], &[0.1, 4.5], Range::Positive);
+fn inertias_below_one_are_refused() {
+    check_at_least(&[Param::Iw, Param::Iv], 1.0, &[5.58e5]);
 }
 
-/// The wheel radius must be positive.
+/// Lengths lx, lwx, lwy, r0, carbodyHalfLength: at least 1 mm.
 #[test]
-fn non_positive_radius_is_refused() {
-    check_class(&[Param::R0], &[0.0, -0.45], &[0.45], Range::Positive);
+fn lengths_below_a_millimetre_are_refused() {
+    check_at_least(&[Param::Lx, Param::Lwx, Param::Lwy, Param::R0, Param::CarbodyHalfLength], 1e-3, &[0.45, 4.5]);
 }
 
-/// The speed must be positive (the creep terms divide by V).
+/// The speed: at least 0.1 m/s (the creep terms divide by V).
 #[test]
-fn non_positive_speed_is_refused() {
-    check_class(&[Param::V], &[0.0, -31.0], &[1.0, 150.0], Range::Positive);
+fn speeds_below_a_tenth_are_refused() {
+    check_at_least(&[Param::V], 0.1, &[1.0, 150.0]);
 }
 
-/// Young's modulus must be positive.
+/// Young's modulus at least 1e6 Pa and the normal force at least 1 N (the contact patch).
 #[test]
-fn non_positive_youngs_modulus_is_refused() {
-    check_class(&[Param::E], &[0.0, -2e11], &[2e11], Range::Positive);
-}
-
-/// The normal force must be positive.
-#[test]
-fn non_positive_normal_force_is_refused() {
-    check_class(&[Param::N], &[0.0, -7.971e4], &[7.971e4], Range::Positive);
+fn contact_patch_data_below_their_minimum_are_refused() {
+    check_at_least(&[Param::E], 1e6, &[2e11]);
+    check_at_least(&[Param::N], 1.0, &[7.971e4]);
 }
 
 /// Damping must not be negative (zero is allowed: no damper).
@@ -149,16 +145,17 @@ fn negative_contact_coefficients_are_refused() {
     check_class(&[Param::Ac], &[f64::INFINITY, f64::NEG_INFINITY], &[-50.7, 0.0, 50.7], Range::Finite);
 }
 
-/// Poisson's ratio must be in [0, 0.5): 0.5 and −0.1 are refused, 0 and 0.49 accepted.
+/// Poisson's ratio is in [0, 0.5], both ends included (0.5: incompressible, the
+/// Hertz patch needs only 1 - nu^2 > 0).
 #[test]
 fn poissons_ratio_outside_0_to_half_is_refused() {
-    let range = Range::HalfOpen(0.0, 0.5);
-    let e = refused(Param::Nu, 0.5, range);
+    let range = Range::Closed(0.0, 0.5);
+    let e = refused(Param::Nu, f64::from_bits(0.5f64.to_bits() + 1), range);
     assert!(e.to_string().contains("0.5"));
-    refused(Param::Nu, -0.1, range);
+    refused(Param::Nu, -1e-300, range);
     refused(Param::Nu, 0.7, range);
     accepted(Param::Nu, 0.0);
-    accepted(Param::Nu, 0.49);
+    accepted(Param::Nu, 0.5);
 }
 
 /// Layouts are integers in range: lateral 0, 7, 1.5 and longitudinal 0, 3, 1.5 are refused.
@@ -212,7 +209,7 @@ fn infinity_only_for_series_elements() {
 fn refused_set_leaves_parameters_unchanged() {
     let mut p = with(params(Ly6, Lx2), &[(Param::Kx, 2e6), (Param::V, 25.0)]);
     let before = p.clone();
-    for (k, v) in [(Param::Mw, 0.0), (Param::Nu, 0.5), (Param::LateralLayout, 7.0), (Param::Csy, f64::NAN), (Param::Ksy, -1.0), (Param::V, f64::INFINITY)] {
+    for (k, v) in [(Param::Mw, 0.0), (Param::Nu, 0.7), (Param::LateralLayout, 7.0), (Param::Csy, f64::NAN), (Param::Ksy, -1.0), (Param::V, f64::INFINITY)] {
         assert!(p.set(k, v).is_err());
         assert_eq!(p, before, "after refusing {k} = {v}");
     }

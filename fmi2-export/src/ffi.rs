@@ -177,7 +177,8 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: as above.
         match unsafe { c_str(guid) } {
             Some(g) if g == expected => {}
-            got => return refuse(format!("fmuGUID = {got:?} does not match this FMU's GUID {expected}: the modelDescription.xml belongs to another build")),
+            Some(got) => return refuse(format!("fmuGUID = \"{got}\" does not match this FMU's GUID {expected}: the modelDescription.xml belongs to another build")),
+            None => return refuse(format!("fmuGUID is NULL: this FMU's GUID {expected} is required")),
         }
         let mut instance = instance;
         // SAFETY: as above.

@@ -94,13 +94,13 @@ impl<M: Model> Instance<M> {
                     return Err(format!("variable {} is a fixed parameter: it cannot be set after initialisation (state {})", v.name, self.state));
                 }
                 match v.range {
-                    Some(range) if !range.contains(value) => Err(format!("variable {} = {value} is out of range: allowed is {range}", v.name)),
+                    Some(range) if !range.contains(value) => Err(format!("variable {} = {value:?} is out of range: allowed is {range}", v.name)),
                     _ => Ok(()),
                 }
             }
             Causality::Input => {
                 if !value.is_finite() {
-                    return Err(format!("variable {} = {value} is not allowed: inputs must be finite", v.name));
+                    return Err(format!("variable {} = {value:?} is not allowed: inputs must be finite", v.name));
                 }
                 Ok(())
             }

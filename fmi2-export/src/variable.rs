@@ -44,18 +44,20 @@ impl Type {
 }
 
 /// Values a parameter allows; the shell refuses others before the model sees them.
+///
+/// Every bound is inclusive and declared in the XML, as FMI 2.0 reads `min`
+/// and `max`: what is declared is exactly what is accepted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
-    /// `0 < v < ∞`
-    Positive,
+    /// `lo ≤ v < ∞`: for a quantity that must be positive, `lo` is its
+    /// smallest accepted value (FMI 2.0 has no exclusive bound).
+    AtLeast(f64),
     /// `0 ≤ v < ∞`
     NonNegative,
-    /// `0 ≤ v ≤ +∞`: a series element of a network, `+∞` meaning rigid.
-    NonNegativeOrInfinite,
     /// any finite value
     Finite,
-    /// `lo ≤ v < hi`
-    HalfOpen(f64, f64),
+    /// `lo ≤ v ≤ hi`
+    Closed(f64, f64),
     /// an integer in `lo..=hi`
     Integer(i64, i64),
 }
@@ -63,22 +65,34 @@ pub enum Range {
 impl Range {
     pub fn contains(self, v: f64) -> bool {
         match self {
-            Range::Positive => v > 0.0 && v.is_finite(),
+            Range::AtLeast(lo) => v >= lo && v.is_finite(),
             Range::NonNegative => v >= 0.0 && v.is_finite(),
-            Range::NonNegativeOrInfinite => v >= 0.0,
             Range::Finite => v.is_finite(),
-            Range::HalfOpen(lo, hi) => v >= lo && v < hi,
+            Range::Closed(lo, hi) => v >= lo && v <= hi,
             Range::Integer(lo, hi) => v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64,
+        }
+    }
+
+    /// The declared (inclusive) bounds; `None` for none.
+    pub fn bounds(self) -> (Option<f64>, Option<f64>) {
+        match self {
+            Range::AtLeast(lo) => (Some(lo), None),
+            Range::NonNegative => (Some(0.0), None),
+            Range::Finite => (None, None),
+            Range::Closed(lo, hi) => (Some(lo), Some(hi)),
+            Range::Integer(lo, hi) => (Some(lo as f64), Some(hi as f64)),
         }
     }
 
     /// `min`/`max` attributes of the XML type element.
     pub fn xml_attributes(self) -> String {
         match self {
-            Range::Positive | Range::NonNegative | Range::NonNegativeOrInfinite => " min=\"0.0\"".into(),
-            Range::HalfOpen(lo, hi) => format!(" min=\"{}\" max=\"{}\"", crate::xml::double(lo), crate::xml::double(hi)),
-            Range::Finite => String::new(),
             Range::Integer(lo, hi) => format!(" min=\"{lo}\" max=\"{hi}\""),
+            _ => {
+                let (lo, hi) = self.bounds();
+                let attribute = |name: &str, v: Option<f64>| v.map(|v| format!(" {name}=\"{}\"", crate::xml::double(v))).unwrap_or_default();
+                attribute("min", lo) + &attribute("max", hi)
+            }
         }
     }
 }
@@ -86,11 +100,10 @@ impl Range {
 impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Range::Positive => f.write_str("0 < value < inf"),
+            Range::AtLeast(lo) => write!(f, "{lo:?} <= value < inf"),
             Range::NonNegative => f.write_str("0 <= value < inf"),
-            Range::NonNegativeOrInfinite => f.write_str("0 <= value <= +inf (+inf = rigid)"),
             Range::Finite => f.write_str("any finite value"),
-            Range::HalfOpen(lo, hi) => write!(f, "{lo} <= value < {hi}"),
+            Range::Closed(lo, hi) => write!(f, "{lo:?} <= value <= {hi:?}"),
             Range::Integer(lo, hi) => write!(f, "an integer from {lo} to {hi}"),
         }
     }

@@ -55,7 +55,12 @@ impl VehicleInstance {
 
     fn critical_speed(&mut self) -> Result<f64, NoEigenvalues> {
         let params = &self.params;
-        *self.critical.get_or_insert_with(|| critical_speed(params).map(|c| c.value()))
+        // None in the search range reads as 0, not +inf: importers refuse non-finite values.
+        let finite = |c: railvehicle::stability::CriticalSpeed| match c {
+            railvehicle::stability::CriticalSpeed::NoneBelow { .. } => 0.0,
+            c => c.value(),
+        };
+        *self.critical.get_or_insert_with(|| critical_speed(params).map(finite))
     }
 
     /// The first input or output that is not finite with these signals. The
@@ -75,7 +80,8 @@ impl VehicleInstance {
         let calculated = |r: Result<f64, NoEigenvalues>| r.map_err(|e| format!("{name} cannot be computed: {e}"));
         Ok(match binding {
             Binding::Input(j) => signals.inputs[j],
-            Binding::Parameter(p) => self.params.get(p),
+            // Rigid (+inf inside the model) reads as RIGID: importers refuse non-finite values.
+            Binding::Parameter(p) => railvehicle::finite_encoding(self.params.get(p)),
             Binding::DelayRearInputs => f64::from(u8::from(self.delay_rear)),
             Binding::Calculated(c) => {
                 let d = self.sim.vehicle().derived();

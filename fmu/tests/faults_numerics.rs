@@ -133,14 +133,14 @@ fn parameters_at_the_edges_of_their_ranges() {
         ("bsyp", 0.0),
         ("bsy", 0.0),
         ("ksy", 0.0),
-        ("ksy", f64::INFINITY),
-        ("bsy", f64::INFINITY),
+        ("ksy", railvehicle::RIGID),
+        ("bsy", railvehicle::RIGID),
         ("ksx", 0.0),
-        ("ksx", f64::INFINITY),
+        ("ksx", railvehicle::RIGID),
         ("csx", 0.0),
         ("Kx", 0.0),
         ("Ky", 0.0),
-        ("nu", 0.499_999_999_999_999_94),
+        ("nu", 0.5),
         ("nu", 0.0),
         ("creepFactor", 0.0),
         ("lambda", 0.0),
@@ -151,7 +151,7 @@ fn parameters_at_the_edges_of_their_ranges() {
         ("C11", 0.0),
         ("C22", 0.0),
         ("C23", 0.0),
-        ("V", 1e-3),
+        ("V", 0.1),
     ];
     let mut failures = Vec::new();
     for &(name, value) in edges {
@@ -181,7 +181,7 @@ fn parameters_at_the_edges_of_their_ranges() {
 #[test]
 fn values_just_outside_the_ranges_are_refused_with_a_reason() {
     let outside: &[(&str, f64)] = &[
-        ("nu", 0.5),
+        ("nu", 0.500_000_000_000_000_1),
         ("nu", -5e-324),
         ("creepFactor", -5e-324),
         ("csy", -1e-300),
@@ -191,6 +191,9 @@ fn values_just_outside_the_ranges_are_refused_with_a_reason() {
         ("Ky", f64::INFINITY),
         ("csy", f64::INFINITY),
         ("ksy", f64::NEG_INFINITY),
+        ("ksy", f64::INFINITY),
+        ("bsy", 1.000_000_000_000_000_2e30),
+        ("V", 0.099_999_999_999_999_99),
         ("ksy", f64::NAN),
         ("mw", 0.0),
         ("Ac", f64::INFINITY),
@@ -198,7 +201,7 @@ fn values_just_outside_the_ranges_are_refused_with_a_reason() {
     for &(name, value) in outside {
         let f = fmu();
         assert_eq!(f.set_real(&[name], &[value]), ERROR, "{name} = {value} was accepted");
-        assert!(f.journal.has(ERROR, &format!("{name} = {value}")) && f.journal.has(ERROR, "allowed"), "{name} = {value}: {:?}", f.journal.take());
+        assert!(f.journal.has(ERROR, &format!("{name} = {value:?}")) && f.journal.has(ERROR, "allowed"), "{name} = {value}: {:?}", f.journal.take());
     }
     for (name, value) in [("lateralLayout", 0), ("lateralLayout", 7), ("longitudinalLayout", 3), ("longitudinalLayout", -1)] {
         let f = fmu();
@@ -206,6 +209,60 @@ fn values_just_outside_the_ranges_are_refused_with_a_reason() {
         assert_eq!(f.reset(), OK);
         assert_eq!(f.initialize(), OK, "fmi2Reset did not recover from the refused {name}");
     }
+}
+
+/// Every bound the table declares (the XML's min and max, inclusive in FMI)
+/// is accepted, and the next double outside it is refused; every start value
+/// and every value read back before and after a step is finite (importers
+/// refuse +-inf: OMSimulator's "getReal returned +-inf").
+#[test]
+fn declared_bounds_are_accepted_and_just_outside_refused() {
+    let table = model_description::shell::describe().variables;
+    let mut checked = 0;
+    for v in table.iter().filter(|v| v.causality == fmi2_export::Causality::Parameter && v.ty == fmi2_export::Type::Real) {
+        let (lo, hi) = v.range.expect("every Real parameter declares a range").bounds();
+        for (bound, outside) in [lo.map(|b| (b, next_toward(b, f64::NEG_INFINITY))), hi.map(|b| (b, next_toward(b, f64::INFINITY)))].into_iter().flatten() {
+            let f = fmu();
+            assert_eq!(f.set_real(&[v.name.as_str()], &[bound]), OK, "{} = {bound:?}, its bound, refused: {:?}", v.name, f.journal.take());
+            assert_eq!(f.real(&v.name).to_bits(), bound.to_bits(), "{} reads back", v.name);
+            let f = fmu();
+            assert_eq!(f.set_real(&[v.name.as_str()], &[outside]), ERROR, "{} = {outside:?}, just outside {bound:?}, accepted", v.name);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 31, "only {checked} bounds checked");
+}
+
+/// The adjacent double from `x` toward `to`.
+fn next_toward(x: f64, to: f64) -> f64 {
+    let up = to > x;
+    if x == 0.0 {
+        return if up { f64::from_bits(1) } else { -f64::from_bits(1) };
+    }
+    f64::from_bits(if (x > 0.0) == up { x.to_bits() + 1 } else { x.to_bits() - 1 })
+}
+
+/// No start value and no value read in any mode is +-inf or NaN; rigid reads as RIGID.
+#[test]
+fn no_start_value_or_value_read_is_non_finite() {
+    for v in model_description::variables() {
+        if let Some(start) = v.start {
+            assert!(start.is_finite(), "{} starts at {start}", v.name);
+        }
+    }
+    let all: Vec<u32> = model_description::variables().iter().filter(|v| v.ty == model_description::Type::Real).map(|v| v.value_reference).collect();
+    let f = fmu();
+    let finite = |when: &str| {
+        let values = f.get(&all).unwrap_or_else(|s| panic!("{when}: fmi2GetReal {s}"));
+        assert!(values.iter().all(|x| x.is_finite()), "{when}: {values:?}");
+    };
+    assert_eq!(f.setup(0.0), OK);
+    assert_eq!(f.enter(), OK);
+    finite("initialisation mode");
+    assert_eq!(f.exit(), OK);
+    assert_eq!(f.step(0.0, 1e-3), OK);
+    finite("after a step");
+    assert_eq!(f.real("ksy"), railvehicle::RIGID, "rigid reads as RIGID");
 }
 
 /// An unstable vehicle grows without bound: a host that asks for 1e6 s in

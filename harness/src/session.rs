@@ -100,12 +100,23 @@ fn fmi_value(fmu: &Fmu, name: &str, v: Value) -> Result<FmiValue, RunError> {
     let var = fmu.variable(name).map_err(classify)?;
     let bad = |what: &str| RunError::BadInput(format!("at parameters.{name}: {what}"));
     Ok(match (var.scalar_type().base(), v) {
+        // +inf (a study's rigid series element) is the declared max: FMUs refuse
+        // non-finite values, and the vehicle encodes rigid as its finite max.
+        (ScalarType::Real, Value::Number(x)) if x == f64::INFINITY => FmiValue::Real(declared_max(var).unwrap_or(x)),
         (ScalarType::Real, Value::Number(x)) => FmiValue::Real(x),
         (ScalarType::Integer, Value::Number(x)) if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => FmiValue::Integer(x as i32),
         (ScalarType::Integer, Value::Number(x)) => return Err(bad(&format!("{x} is not allowed: the variable is an Integer"))),
         (ScalarType::Boolean, Value::Bool(b)) => FmiValue::Boolean(b),
         (_, v) => return Err(bad(&crate::preflight::check_value(var, v).err().unwrap_or_else(|| format!("{v} cannot be set on this variable")))),
     })
+}
+
+/// A Real variable's declared `max`, if any.
+fn declared_max(var: &crate::fmi::description::ScalarVariable) -> Option<f64> {
+    match &var.kind {
+        crate::fmi::description::VariableKind::Real(r) => r.max,
+        _ => None,
+    }
 }
 
 /// What the run drives, beyond the plan: for the summary.

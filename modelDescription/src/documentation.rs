@@ -18,9 +18,13 @@ wheelset 2 (rear) and the carbody. Each wheelset has two axleboxes, each with a 
 <tr><td>Ly5</td><td>Ky/s + (s/ksy + 1/csy + 1/(bsy s))<sup>-1</sup></td></tr>
 <tr><td>Ly6</td><td>Ly5 + bsyp s</td></tr>
 </table>
-<p>Series elements <code>ksy</code>, <code>bsy</code>, <code>ksx</code> may be <code>INF</code> (rigid, the
-default): the network is then built without them, so Ly3 with ksy = INF is exactly Ly1, Ly5 with
-bsy = INF exactly Ly3, Lx2 with ksx = INF exactly Lx1. A zero element in a series branch opens it.
+<p>Series elements <code>ksy</code>, <code>bsy</code>, <code>ksx</code> are rigid at <code>1e30</code> (their
+<code>max</code> and start value, the default): the network is then built without them, so Ly3 with ksy = 1e30 is
+exactly Ly1, Ly5 with bsy = 1e30 exactly Ly3, Lx2 with ksx = 1e30 exactly Lx1. Rigid is a finite number, not
+<code>INF</code>, because importers refuse non-finite values (OMSimulator logs "getReal returned &plusmn;inf"); 1e30 is
+far beyond any real suspension, and every value below it is an elastic element. A zero element in a series branch
+opens it (0 is no "rigid": a zero series stiffness disconnects). <code>criticalSpeed</code> is 0 when the vehicle is
+stable throughout the search, for the same reason.
 With default values every layout is the default vehicle (Ly1, Lx1, Table 1).</p>
 <p>Contact: linear Kalker creep with <code>f11 = E C11 ab</code>, <code>f22 = E C22 ab</code>,
 <code>f23 = E C23 ab<sup>3/2</sup></code>, <code>ab = [1.5 (1 - nu<sup>2</sup>) N r0 / E]<sup>2/3</sup></code>,
@@ -35,7 +39,9 @@ yaw is positive when it turns the nose toward <code>+y</code>. The <b>left</b> w
 <li>Inputs per wheelset: lateral track displacement, curvature 1/R, cant angle. The rear wheelset sees
 the front's track <code>Td = 2 lwx / V</code> later: either the master delays <code>track1.*</code> into
 <code>track2.*</code>, or set <code>delayRearInputs = true</code> and the FMU does it (the history is part
-of the FMU state; before the start the track is taken as it was at the start).</li>
+of the FMU state; before the start the track is taken as it was at the start). The <code>track2.*</code>
+inputs are then ignored: leave them unconnected. fmpy's <code>simulate_fmu</code> warns about them
+("missing input track2.y" and the like) when its input signal has no such columns; the warning is harmless.</li>
 <li>Creep forces are those of the rail on the wheel: <code>Fx = f11 vx</code>, <code>Fy = -(f22 vy + f23 vz)</code>;
 <code>Tgamma = f11 vx<sup>2</sup> + vy (f22 vy + f23 vz)</code>. The right wheel has <code>-vx</code>.</li>
 <li>The gravitational (contact-angle) stiffness term <code>+G (y - yt)</code> keeps the paper's sign, which is

@@ -7,13 +7,15 @@ use fmi2_export::{Causality, Description, Range, Table, Type, Variable};
 
 use crate::variables::{Binding, Variable as Row};
 
+/// The model's range as the FMU declares it: a series element as
+/// `0 ..= RIGID` (importers refuse an infinite value).
 fn range(r: railvehicle::Range) -> Range {
     match r {
-        railvehicle::Range::Positive => Range::Positive,
+        railvehicle::Range::AtLeast(lo) => Range::AtLeast(lo),
         railvehicle::Range::NonNegative => Range::NonNegative,
-        railvehicle::Range::NonNegativeOrInfinite => Range::NonNegativeOrInfinite,
+        railvehicle::Range::NonNegativeOrInfinite => Range::Closed(0.0, railvehicle::RIGID),
         railvehicle::Range::Finite => Range::Finite,
-        railvehicle::Range::HalfOpen(lo, hi) => Range::HalfOpen(lo, hi),
+        railvehicle::Range::Closed(lo, hi) => Range::Closed(lo, hi),
         railvehicle::Range::Integer(lo, hi) => Range::Integer(lo, hi),
     }
 }

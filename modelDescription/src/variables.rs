@@ -247,7 +247,7 @@ impl Builder {
     fn parameter(&mut self, p: Param) {
         let info = p.info();
         let ty = if matches!(info.range, Range::Integer(..)) { Type::Integer } else { Type::Real };
-        self.push(info.name.to_owned(), Causality::Parameter, ty, info.unit, info.description.to_owned(), Some(info.default), Binding::Parameter(p));
+        self.push(info.name.to_owned(), Causality::Parameter, ty, info.unit, info.description.to_owned(), Some(railvehicle::finite_encoding(info.default)), Binding::Parameter(p));
     }
 }
 
@@ -298,7 +298,7 @@ pub fn build_table() -> Vec<Variable> {
         (
             "criticalSpeed",
             "m/s",
-            "Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; INF if none; 0.5 if unstable throughout",
+            "Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; 0 if none (stable up to 150 m/s); 0.5 if unstable throughout",
             Calculated::CriticalSpeed,
         ),
     ];

@@ -25,10 +25,15 @@ pub enum Param {
 }
 
 /// The parameters: name, unit, range, description (defaults from [`Params::default`]).
+/// The actuator and sensor positions: the vehicle's `lwx` and
+/// `carbodyHalfLength` (1 mm is their smallest accepted value; the rigid-body
+/// velocity divides by the sensors' spacing).
+const LENGTH: Range = Range::AtLeast(1e-3);
+
 const PARAMETERS: [(Param, &str, &str, Range, &str); 5] = [
     (Param::CSky, "c_sky", "N.s/m", Range::NonNegative, "Skyhook damping per actuator: actuator i is asked for c_sky v(x_i)"),
-    (Param::Lwx, "lwx", "m", Range::Positive, "Actuator positions x = +lwx (actuator 1) and -lwx (actuator 2): half the wheelset spacing, as the vehicle's lwx"),
-    (Param::CarbodyHalfLength, "carbodyHalfLength", "m", Range::Positive, "Half the carbody length: where carbody.front.vy and carbody.rear.vy are measured (x = +/-carbodyHalfLength), as the vehicle's"),
+    (Param::Lwx, "lwx", "m", LENGTH, "Actuator positions x = +lwx (actuator 1) and -lwx (actuator 2): half the wheelset spacing, as the vehicle's lwx"),
+    (Param::CarbodyHalfLength, "carbodyHalfLength", "m", LENGTH, "Half the carbody length: where carbody.front.vy and carbody.rear.vy are measured (x = +/-carbodyHalfLength), as the vehicle's"),
     (Param::Tau, "tau", "s", Range::NonNegative, "First-order actuator lag time constant, tau dF/dt = demand - F; 0 = no lag (direct feedthrough)"),
     (Param::ForceLimit, "forceLimit", "N", Range::NonNegative, "Largest force magnitude each actuator delivers; 0 = no limit (the limit makes the controller non-linear)"),
 ];

@@ -35,6 +35,11 @@ const OUTPUTS: [(&str, &str, Component, &str); 3] = [
 /// step is refused: rounding in `start + V t`, not a real overrun.
 const END_SLACK: f64 = 1e-6;
 
+/// The ranges of `V` and `lwx`, as the vehicle declares them (smallest
+/// accepted values: FMI 2.0 has no exclusive bound).
+const SPEED: Range = Range::AtLeast(0.1);
+const LWX: Range = Range::AtLeast(1e-3);
+
 /// The parameters, as set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
@@ -124,9 +129,9 @@ impl Model for TrackLine {
     fn describe() -> Description<Binding> {
         let mut b = TableBuilder::default();
         let d = Params::default();
-        b.parameter("V", "m/s", d.speed, Range::Positive, "Forward speed of the vehicle (its own V)", Binding::Speed);
+        b.parameter("V", "m/s", d.speed, SPEED, "Forward speed of the vehicle (its own V)", Binding::Speed);
         b.parameter("offset", "m", d.offset, Range::Finite, "How far behind the train's head this vehicle's front wheelset runs: its distance is start + V t - offset", Binding::Offset);
-        b.parameter("lwx", "m", d.lwx, Range::Positive, "Half the vehicle's wheelset spacing (its own lwx): the rear wheelset runs exactly 2 lwx behind the front", Binding::Lwx);
+        b.parameter("lwx", "m", d.lwx, LWX, "Half the vehicle's wheelset spacing (its own lwx): the rear wheelset runs exactly 2 lwx behind the front", Binding::Lwx);
         b.string_parameter(
             "track",
             DEFAULT_TRACK,
@@ -312,9 +317,9 @@ impl Model for TrackLine {
                 Err(format!("serialised state: {name} = {v} is out of range: allowed is {range}"))
             }
         };
-        let speed = number("V", Range::Positive)?;
+        let speed = number("V", SPEED)?;
         let offset = number("offset", Range::Finite)?;
-        let lwx = number("lwx", Range::Positive)?;
+        let lwx = number("lwx", LWX)?;
         let text = |r: &mut Reader, name: &str| -> Result<String, String> { String::from_utf8(r.bytes()?.to_vec()).map_err(|_| format!("serialised state: {name} is not UTF-8")) };
         let track = text(r, "track")?;
         let track_file = text(r, "trackFile")?;
