@@ -249,7 +249,12 @@ class Instance:
         for name, value in params.items():
             t = self.f.type[name]
             if t == "Real":
-                st = self.set_real([name], [float(value)])
+                value = float(value)
+                # +inf (the reference model's rigid series element) is the
+                # declared max: the FMU's finite encoding of rigid.
+                if value == math.inf and self.f.vars[name].max is not None:
+                    value = float(self.f.vars[name].max)
+                st = self.set_real([name], [value])
             elif t == "Integer":
                 st = self.set_integer([name], [int(value)])
             elif t == "Boolean":

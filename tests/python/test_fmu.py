@@ -186,8 +186,9 @@ def test_inputs_parameters_outputs_are_exactly_the_specified_ones(fmu_file):
 
 
 def test_parameter_start_values_are_table1_defaults(fmu_file):
-    """Start values are the paper's Table 1, rigid series elements INF and
-    bsyp = 0, layouts Ly1/Lx1, delayRearInputs false."""
+    """Start values are the paper's Table 1, rigid series elements 1e30 (the
+    FMU's finite rigid; the reference model's INF) and bsyp = 0, layouts
+    Ly1/Lx1, delayRearInputs false."""
     v = fmu_file.vars
     for n, expect in rm.DEFAULTS.items():
         s = v[n].start
@@ -196,10 +197,12 @@ def test_parameter_start_values_are_table1_defaults(fmu_file):
             assert s.strip().lower() in ("false", "0"), n
         elif v[n].type == "Integer":
             assert int(s) == expect, n
+        elif math.isinf(expect):
+            assert float(s) == 1e30, (n, s)
         else:
             assert float(s) == pytest.approx(expect, rel=1e-12), (n, s)
     for n in ("ksy", "bsy", "ksx"):
-        assert math.isinf(float(v[n].start)) and float(v[n].start) > 0
+        assert float(v[n].start) == float(v[n].max) == 1e30, n
 
 
 def test_every_variable_has_description_and_defined_unit(fmu_file):

@@ -133,14 +133,14 @@ def test_the_vehicle_encodes_rigid_series_elements_as_their_finite_max(fmu_files
 
 
 def test_critical_speed_is_finite_when_none_is_found(fmu_files):
-    """A vehicle stable throughout the search reports criticalSpeed = 0, not +inf."""
+    """A vehicle stable throughout the search (no conicity: no hunting) reports
+    criticalSpeed = 0, not +inf; the default vehicle its finite critical speed."""
     f = fmu_files("TwoAxleRailVehicle")
-    inst = fh.Instance(f)
-    try:
-        # Paper's sign flipped (restoring contact-angle stiffness) and strong yaw
-        # stiffness: stable at every speed of the search.
-        assert inst.initialize({"Ac": -50.7, "Kx": 5e7}) <= WARNING, inst.errors()
-        (v,) = inst.reals(["criticalSpeed"])
-        assert math.isfinite(v) and v in (0.0,) or v > 0.5, v
-    finally:
-        inst.free()
+    for params, expect_none in (({"lambda": 0.0}, True), ({}, False)):
+        inst = fh.Instance(f)
+        try:
+            assert inst.initialize(params) == OK, inst.errors()
+            (v,) = inst.reals(["criticalSpeed"])
+            assert (v == 0.0) if expect_none else (0.5 < v <= 150.0), (params, v)
+        finally:
+            inst.free()

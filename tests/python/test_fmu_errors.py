@@ -101,26 +101,32 @@ def test_bad_input_derivative_call_rejected(instance, names, order):
 
 
 # ---------------------------------------------------------- bad parameters
-def test_infinite_series_elements_are_legal(instance):
-    """ksy, bsy, ksx = +inf (rigid) are accepted and read back as inf."""
+def test_rigid_series_elements_are_their_finite_max_and_inf_is_refused(instance):
+    """ksy, bsy, ksx = 1e30 (their max: rigid) are accepted and read back as
+    1e30; +inf, once the rigid value, is refused (importers refuse non-finite
+    values) with the parameter's name."""
     inst = instance()
     assert inst.setup() == OK
-    p = {"lateralLayout": 6, "longitudinalLayout": 2, "ksy": math.inf, "bsy": math.inf,
-         "ksx": math.inf, "bsyp": 500.0}
+    p = {"lateralLayout": 6, "longitudinalLayout": 2, "ksy": 1e30, "bsy": 1e30,
+         "ksx": 1e30, "bsyp": 500.0}
     assert inst.set_params(p) == OK, inst.errors()
     assert inst.enter_init() == OK
     assert inst.exit_init() == OK
-    got = inst.reals(["ksy", "bsy", "ksx"])
-    assert np.all(np.isinf(got)) and np.all(got > 0)
+    assert list(inst.reals(["ksy", "bsy", "ksx"])) == [1e30] * 3
+    for name in ("ksy", "bsy", "ksx"):
+        fresh = instance()
+        assert fresh.setup() == OK
+        assert fresh.set_real([name], [math.inf]) == ERROR
+        assert any(name in m and "1e30" in m for m in fresh.errors()), fresh.errors()
 
 
 @pytest.mark.parametrize("name, value", [
     ("Kx", math.inf), ("csy", math.inf), ("V", math.inf), ("mw", math.inf), ("bsyp", math.inf),
-    ("Ky", math.inf), ("csx", math.inf), ("ksy", -math.inf), ("E", math.inf),
+    ("Ky", math.inf), ("csx", math.inf), ("ksy", -math.inf), ("ksy", math.inf), ("E", math.inf),
     ("csx", math.nan), ("nu", math.nan), ("ksy", math.nan), ("g", math.nan),
 ])
 def test_non_finite_parameter_rejected(instance, name, value):
-    """inf is legal only for ksy, bsy, ksx (+inf); NaN never: fmi2Error with a
+    """inf is never legal (rigid is 1e30), nor NaN: fmi2Error with a
     message naming the parameter and the value."""
     inst = instance()
     assert inst.setup() == OK
@@ -133,7 +139,7 @@ def test_non_finite_parameter_rejected(instance, name, value):
 
 OUT_OF_RANGE = [
     ("mw", -1.0), ("Iw", 0.0), ("mv", -3e4), ("Iv", 0.0), ("V", 0.0), ("V", -5.0),
-    ("nu", 0.5), ("nu", -0.1), ("E", 0.0), ("N", -1.0), ("r0", 0.0), ("lx", 0.0),
+    ("nu", 0.5000000000000001), ("nu", -0.1), ("E", 0.0), ("N", -1.0), ("r0", 0.0), ("lx", 0.0),
     ("lwx", -1.0), ("lwy", 0.0), ("csy", -1.0), ("csx", -1.0), ("bsyp", -1.0),
     ("ksy", -1.0), ("bsy", -2.0), ("ksx", -1.0), ("Ky", -1.0), ("Kx", -1.0),
     ("creepFactor", -0.1), ("lateralLayout", 7), ("lateralLayout", 0),
@@ -143,7 +149,7 @@ OUT_OF_RANGE = [
 
 @pytest.mark.parametrize("name, value", OUT_OF_RANGE)
 def test_out_of_range_parameter_rejected(instance, name, value):
-    """Values outside the model's ranges (non-positive mass, nu >= 0.5,
+    """Values outside the model's ranges (non-positive mass, nu > 0.5,
     layout 7, ...): fmi2Error naming the parameter and the rejected value."""
     inst = instance()
     assert inst.setup() == OK

@@ -280,13 +280,13 @@ def test_end_outputs_are_rigid_body_kinematics(instance):
 
 
 def test_carbody_half_length_is_a_checked_parameter(fmu_file, instance):
-    """carbodyHalfLength: default 7 m, > 0 and finite, refused with its name and range."""
+    """carbodyHalfLength: default 7 m, at least 1 mm and finite, refused with its name and range."""
     v = fmu_file.vars["carbodyHalfLength"]
     assert v.causality == "parameter" and float(v.start) == 7.0
     for bad in (0.0, -1.0, math.inf):
         inst = instance()
         assert inst.set_real(["carbodyHalfLength"], [bad]) == fh.ERROR
-        assert any(fh.mentions_name(m, "carbodyHalfLength") and "0 < value < inf" in m for m in inst.errors()), inst.errors()
+        assert any(fh.mentions_name(m, "carbodyHalfLength") and "0.001 <= value < inf" in m for m in inst.errors()), inst.errors()
 
 
 def test_ports_are_refused_when_not_finite(instance):
