@@ -98,9 +98,16 @@ pub fn settable(vr: u32, ty: Type, value: f64, s: St) -> bool {
     }
     match v.causality {
         Causality::Input => value.is_finite() && matches!(s, St::Instantiated | St::Initialization | St::StepComplete),
-        Causality::Parameter => matches!(s, St::Instantiated | St::Initialization) && v.range().is_none_or(|r| r.contains(value)),
+        Causality::Parameter => matches!(s, St::Instantiated | St::Initialization) && v.range().is_none_or(|r| declared(r, value)),
         Causality::Output | Causality::CalculatedParameter => false,
     }
+}
+
+/// Whether the FMU accepts `value` for a parameter of the model's range `r`:
+/// the model's range, except that a series element is declared `0 ..= RIGID`
+/// (rigid is finite at the FMU; +inf, rigid inside the model, is refused).
+fn declared(r: railvehicle::Range, value: f64) -> bool {
+    r.contains(value) && (!r.allows_infinity() || value <= railvehicle::RIGID)
 }
 
 /// Whether `vr` is a known variable of type `ty`.
