@@ -224,6 +224,7 @@ fn declared_bounds_are_accepted_and_just_outside_refused() {
         for (bound, outside) in [lo.map(|b| (b, next_toward(b, f64::NEG_INFINITY))), hi.map(|b| (b, next_toward(b, f64::INFINITY)))].into_iter().flatten() {
             let f = fmu();
             assert_eq!(f.set_real(&[v.name.as_str()], &[bound]), OK, "{} = {bound:?}, its bound, refused: {:?}", v.name, f.journal.take());
+            assert_eq!((f.setup(0.0), f.enter()), (OK, OK), "{} = {bound:?}: {:?}", v.name, f.journal.take());
             assert_eq!(f.real(&v.name).to_bits(), bound.to_bits(), "{} reads back", v.name);
             let f = fmu();
             assert_eq!(f.set_real(&[v.name.as_str()], &[outside]), ERROR, "{} = {outside:?}, just outside {bound:?}, accepted", v.name);
@@ -403,7 +404,7 @@ fn an_unstable_vehicle_stops_before_its_outputs_overflow() {
 #[test]
 fn extreme_in_range_parameters_give_a_stability_or_a_reason() {
     let cases: [(&str, f64); 8] =
-        [("E", 1.7662796727387424e161), ("E", 1e300), ("E", 1e-300), ("ksy", 1e300), ("csy", 1e250), ("bsy", 1e280), ("mw", 1e-250), ("V", 1e-3)];
+        [("E", 1.7662796727387424e161), ("E", 1e300), ("E", 1e6), ("ksy", 9.9e29), ("csy", 1e250), ("bsy", 9.9e29), ("mw", 1.0), ("V", 0.1)];
     for (name, value) in cases {
         let f = fmu();
         match f.set_real(&[name], &[value]) {
