@@ -55,9 +55,10 @@ impl VehicleInstance {
 
     fn critical_speed(&mut self) -> Result<f64, NoEigenvalues> {
         let params = &self.params;
-        // None in the search range reads as 0, not +inf: importers refuse non-finite values.
+        // None in the search range reads as its ceiling, not +inf (importers
+        // refuse non-finite values): `V < criticalSpeed` still reads "stable".
         let finite = |c: railvehicle::stability::CriticalSpeed| match c {
-            railvehicle::stability::CriticalSpeed::NoneBelow { .. } => 0.0,
+            railvehicle::stability::CriticalSpeed::NoneBelow { max_speed } => max_speed,
             c => c.value(),
         };
         *self.critical.get_or_insert_with(|| critical_speed(params).map(finite))

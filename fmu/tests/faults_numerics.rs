@@ -426,3 +426,21 @@ fn extreme_in_range_parameters_give_a_stability_or_a_reason() {
         }
     }
 }
+
+/// `criticalSpeed` is finite and reads right in `V < criticalSpeed`: a
+/// vehicle stable throughout the search (a small conicity, λ = 0.03, stable
+/// past 150 m/s in the Python reference model too) reads the search's
+/// ceiling, 150 m/s, not 0 ("unstable at every speed"); the default vehicle
+/// its crossing, 51.07 m/s.
+#[test]
+fn critical_speed_without_a_crossing_is_the_search_ceiling() {
+    let f = fmu();
+    assert_eq!(f.set_real(&["lambda"], &[0.03]), OK, "{:?}", f.journal.take());
+    assert_eq!(f.initialize(), OK, "stable at 31 m/s: {:?}", f.journal.take());
+    assert_eq!(f.real("criticalSpeed"), railvehicle::stability::SEARCH_MAX_SPEED);
+    assert_eq!(f.real("criticalSpeed"), 150.0);
+    let f = fmu();
+    assert_eq!(f.initialize(), OK);
+    let vc = f.real("criticalSpeed");
+    assert!((vc - 51.07).abs() < 0.01, "default vehicle: {vc}");
+}

@@ -158,13 +158,16 @@ fn causality_words(c: Causality) -> &'static str {
 }
 
 /// A warning when `speed` is at or above the FMU's calculated `criticalSpeed`
-/// (read in initialisation mode, before the first step); nothing for FMUs without one.
+/// (read in initialisation mode, before the first step); nothing for FMUs
+/// without one, nor when it is the search's ceiling (stable up to at least
+/// that speed: above it, the FMU's own instability warning speaks).
 pub fn above_critical_speed(instance: &mut crate::fmi::Instance, speed: f64) -> Option<String> {
     let critical = match instance.get_value("criticalSpeed") {
         Ok(crate::fmi::Value::Real(v)) => v,
         _ => return None,
     };
-    (critical.is_finite() && speed >= critical).then(|| {
+    let searched = critical.is_finite() && critical < railvehicle::stability::SEARCH_MAX_SPEED;
+    (searched && speed >= critical).then(|| {
         format!("the speed {speed} m/s is above the critical speed {critical:.2} m/s: expect hunting, and results that do not settle")
     })
 }

@@ -148,6 +148,19 @@ fn implausible_cant_refused_and_supercritical_speed_warned() {
     let p = write(dir.path(), "slow.json", r#"{ "name": "slow", "speed": 31, "stop": { "time": 0.01 } }"#);
     let r = run(&[&p], &dir.path().join("out-slow"));
     assert!(!stderr(&r).contains("critical speed"), "no warning below the critical speed: {}", stderr(&r));
+
+    // Stable throughout the search (λ = 0.03): the FMU's criticalSpeed is the
+    // search's ceiling, 150 m/s, so no warning at 60 m/s, and the summary says
+    // stable with no critical speed found (null).
+    let p = write(dir.path(), "cone.json", r#"{ "name": "cone", "speed": 60, "parameters": { "lambda": 0.03 }, "stop": { "time": 0.01 } }"#);
+    let out = dir.path().join("out-cone");
+    let r = run(&[&p], &out);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    assert!(!stderr(&r).contains("critical speed"), "no warning for a vehicle stable up to 150 m/s: {}", stderr(&r));
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("cone.summary.json")).unwrap()).unwrap();
+    assert!(summary["warnings"].as_array().is_none_or(|w| w.is_empty()), "{}", summary["warnings"]);
+    assert_eq!(summary["stable"], true, "{summary}");
+    assert!(summary["criticalSpeed"].is_null(), "{summary}");
 }
 
 /// Item 6: `--length -5` is read as a number and explained; a `;`-separated

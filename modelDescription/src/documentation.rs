@@ -23,8 +23,9 @@ wheelset 2 (rear) and the carbody. Each wheelset has two axleboxes, each with a 
 exactly Ly1, Ly5 with bsy = 1e30 exactly Ly3, Lx2 with ksx = 1e30 exactly Lx1. Rigid is a finite number, not
 <code>INF</code>, because importers refuse non-finite values (OMSimulator logs "getReal returned &plusmn;inf"); 1e30 is
 far beyond any real suspension, and every value below it is an elastic element. A zero element in a series branch
-opens it (0 is no "rigid": a zero series stiffness disconnects). <code>criticalSpeed</code> is 0 when the vehicle is
-stable throughout the search, for the same reason.
+opens it (0 is no "rigid": a zero series stiffness disconnects). <code>criticalSpeed</code> is the search's ceiling, 150 m/s, when the
+vehicle is stable throughout the search (stable up to at least 150 m/s; finite for the same reason), so
+<code>V &lt; criticalSpeed</code> reads "stable" for every speed searched.
 With default values every layout is the default vehicle (Ly1, Lx1, Table 1).</p>
 <p>Contact: linear Kalker creep with <code>f11 = E C11 ab</code>, <code>f22 = E C22 ab</code>,
 <code>f23 = E C23 ab<sup>3/2</sup></code>, <code>ab = [1.5 (1 - nu<sup>2</sup>) N r0 / E]<sup>2/3</sup></code>,

@@ -298,7 +298,7 @@ pub fn build_table() -> Vec<Variable> {
         (
             "criticalSpeed",
             "m/s",
-            "Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; 0 if none (stable up to 150 m/s); 0.5 if unstable throughout",
+            "Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; 150 if none (stable up to at least 150 m/s); 0.5 if unstable throughout",
             Calculated::CriticalSpeed,
         ),
     ];

@@ -10,6 +10,7 @@ import re
 import pytest
 
 import fmu_helpers as fh
+import reference_model as rm
 from fmu_helpers import ERROR, OK, WARNING
 
 ALL_FMUS = ["TwoAxleRailVehicle", "SkyhookController", "Coupler", "TrackLine"]
@@ -133,14 +134,19 @@ def test_the_vehicle_encodes_rigid_series_elements_as_their_finite_max(fmu_files
 
 
 def test_critical_speed_is_finite_when_none_is_found(fmu_files):
-    """A vehicle stable throughout the search (no conicity: no hunting) reports
-    criticalSpeed = 0, not +inf; the default vehicle its finite critical speed."""
+    """A vehicle stable throughout the search (no conicity: no hunting, and
+    the reference model finds no crossing up to 150 m/s either) reports the
+    search's ceiling, criticalSpeed = 150 (stable up to at least 150 m/s), not
+    +inf and not 0: `V < criticalSpeed` reads "stable"; the default vehicle
+    its crossing, as the reference model finds it."""
     f = fmu_files("TwoAxleRailVehicle")
-    for params, expect_none in (({"lambda": 0.0}, True), ({}, False)):
+    assert rm.critical_speed({"lambda": 0.0}, dv=2.0) == math.inf
+    for params, expected in (({"lambda": 0.0}, 150.0), ({}, rm.critical_speed({}))):
         inst = fh.Instance(f)
         try:
             assert inst.initialize(params) == OK, inst.errors()
             (v,) = inst.reals(["criticalSpeed"])
-            assert (v == 0.0) if expect_none else (0.5 < v <= 150.0), (params, v)
+            assert v == pytest.approx(expected, rel=1e-6), (params, v)
+            assert (inst.reals(["V"])[0] < v) == (params == {"lambda": 0.0} or 31.0 < expected)
         finally:
             inst.free()
