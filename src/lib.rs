@@ -10,10 +10,13 @@
 //! - [`Simulator`]: exact stepping (ZOH or FOH) with the running RMS of the
 //!   carbody lateral acceleration.
 //! - [`stability`], [`curving`]: eigenvalues, critical speed, steady curving.
+//! - [`continuous`]: the vehicle as an ODE on a fixed state vector, with
+//!   exact directional derivatives, for solvers outside (Model Exchange).
 //!
 //! All quantities are SI.
 
 pub(crate) mod balancing;
+pub mod continuous;
 pub mod curving;
 pub mod derived;
 pub mod inputs;
