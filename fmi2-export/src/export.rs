@@ -1,4 +1,4 @@
-//! [`export_fmu!`]: the FMI 2.0 Co-Simulation functions under their C names,
+//! [`export_fmu!`]: the FMI 2.0 Co-Simulation and Model Exchange functions under their C names,
 //! each forwarding to the generic body in [`crate::ffi`]. The symbols must be
 //! defined in the FMU's own cdylib, hence a macro.
 
@@ -198,17 +198,88 @@ macro_rules! export_fmu {
                 unsafe { ffi::deserialize_fmu_state::<M>(c, bytes, size, state) }
             }
 
+            /// # Safety
+            /// `unknown`/`dv_unknown` hold `n_unknown` elements, `known`/`dv_known` `n_known`.
             #[no_mangle]
-            pub extern "C" fn fmi2GetDirectionalDerivative(
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: fmi2Component,
-                _unknown: *const fmi2ValueReference,
-                _n_unknown: usize,
-                _known: *const fmi2ValueReference,
-                _n_known: usize,
-                _dv_known: *const fmi2Real,
-                _dv_unknown: *mut fmi2Real,
+                unknown: *const fmi2ValueReference,
+                n_unknown: usize,
+                known: *const fmi2ValueReference,
+                n_known: usize,
+                dv_known: *const fmi2Real,
+                dv_unknown: *mut fmi2Real,
             ) -> fmi2Status {
-                ffi::get_directional_derivative::<M>(c)
+                // SAFETY: forwarded contract.
+                unsafe { ffi::get_directional_derivative::<M>(c, unknown, n_unknown, known, n_known, dv_known, dv_unknown) }
+            }
+
+            #[no_mangle]
+            pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                ffi::enter_event_mode::<M>(c)
+            }
+
+            /// # Safety
+            /// `info` is writable.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status {
+                // SAFETY: forwarded contract.
+                unsafe { ffi::new_discrete_states::<M>(c, info) }
+            }
+
+            #[no_mangle]
+            pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                ffi::enter_continuous_time_mode::<M>(c)
+            }
+
+            /// # Safety
+            /// Both flags are writable.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: fmi2Component, _no_set_prior: fmi2Boolean, enter_event_mode: *mut fmi2Boolean, terminate: *mut fmi2Boolean) -> fmi2Status {
+                // SAFETY: forwarded contract.
+                unsafe { ffi::completed_integrator_step::<M>(c, enter_event_mode, terminate) }
+            }
+
+            #[no_mangle]
+            pub extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+                ffi::set_time::<M>(c, time)
+            }
+
+            /// # Safety
+            /// `x` holds `nx` values.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+                // SAFETY: forwarded contract.
+                unsafe { ffi::set_continuous_states::<M>(c, x, nx) }
+            }
+
+            /// # Safety
+            /// `dx` has room for `nx` values.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status {
+                // SAFETY: forwarded contract.
+                unsafe { ffi::get_derivatives::<M>(c, dx, nx) }
+            }
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+                ffi::get_event_indicators::<M>(c, ni)
+            }
+
+            /// # Safety
+            /// `x` has room for `nx` values.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+                // SAFETY: forwarded contract.
+                unsafe { ffi::get_continuous_states::<M>(c, x, nx) }
+            }
+
+            /// # Safety
+            /// `nominals` has room for `nx` values.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, nominals: *mut fmi2Real, nx: usize) -> fmi2Status {
+                // SAFETY: forwarded contract.
+                unsafe { ffi::get_nominals::<M>(c, nominals, nx) }
             }
 
             /// # Safety

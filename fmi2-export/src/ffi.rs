@@ -14,7 +14,7 @@ use fmi_sys::fmi2::*;
 
 use crate::instance::Instance;
 use crate::logger::{Category, Logger};
-use crate::model::{Model, Success};
+use crate::model::{Interface, Model, Success};
 use crate::resource;
 use crate::snapshot::Snapshot;
 use crate::state::{Function, State};
@@ -170,9 +170,15 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty: a name is required".into());
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
+        let interface = if fmu_type == fmi2Type_fmi2CoSimulation {
+            Interface::CoSimulation
+        } else if fmu_type == fmi2Type_fmi2ModelExchange && M::model_exchange() {
+            Interface::ModelExchange
+        } else if M::model_exchange() {
+            return refuse(format!("fmuType = {fmu_type} is not supported: fmi2ModelExchange = 0 or fmi2CoSimulation = 1"));
+        } else {
             return refuse(format!("fmuType = {fmu_type} is not supported: this FMU is Co-Simulation only (fmi2CoSimulation = 1)"));
-        }
+        };
         let expected = instance.guid();
         // SAFETY: as above.
         match unsafe { c_str(guid) } {
@@ -181,6 +187,7 @@ pub unsafe fn instantiate<M: Model>(
             None => return refuse(format!("fmuGUID is NULL: this FMU's GUID {expected} is required")),
         }
         let mut instance = instance;
+        instance.set_interface(interface);
         // SAFETY: as above.
         if let Some(uri) = unsafe { c_str(resource_location) } {
             match resource::resource_path(uri) {
@@ -461,9 +468,130 @@ pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fm
     })
 }
 
-pub fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
-    call_ok::<M>(c, Function::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |_| {
-        Err("directional derivatives are not provided (providesDirectionalDerivative = false)".into())
+/// # Safety
+/// `unknown` holds `n_unknown` value references and `dv_unknown` room for as
+/// many values; `known` and `dv_known` hold `n_known` elements.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    unknown: *const fmi2ValueReference,
+    n_unknown: usize,
+    known: *const fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    call_ok::<M>(c, Function::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |comp| {
+        // SAFETY: per the function's contract.
+        let (unknowns, knowns, seeds, out) = unsafe {
+            (input_slice(unknown, n_unknown, "vUnknown_ref")?, input_slice(known, n_known, "vKnown_ref")?, input_slice(dv_known, n_known, "dvKnown")?, output_slice(dv_unknown, n_unknown, "dvUnknown")?)
+        };
+        comp.instance.directional_derivative(unknowns, knowns, seeds, out)
+    })
+}
+
+// Model Exchange (FMI 2.0, chapter 3). An FMU without it refuses fmuType =
+// fmi2ModelExchange at fmi2Instantiate, so these meet only its own instances
+// or an illegal call sequence.
+
+pub fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    call_ok::<M>(c, Function::EnterEventMode, "fmi2EnterEventMode", |comp| {
+        comp.instance.enter_event_mode();
+        Ok(())
+    })
+}
+
+/// Event-free: nothing changes at an event; no next event, no new iteration.
+///
+/// # Safety
+/// `info` is NULL or writable.
+pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status {
+    call_ok::<M>(c, Function::NewDiscreteStates, "fmi2NewDiscreteStates", |_| {
+        // SAFETY: a single writable struct per the contract.
+        let info = unsafe { output_slice(info, 1, "fmi2eventInfo") }?;
+        info[0] = fmi2EventInfo {
+            newDiscreteStatesNeeded: 0,
+            terminateSimulation: 0,
+            nominalsOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: 0,
+            nextEventTimeDefined: 0,
+            nextEventTime: 0.0,
+        };
+        Ok(())
+    })
+}
+
+pub fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    call_ok::<M>(c, Function::EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode", |comp| {
+        comp.instance.enter_continuous_time_mode();
+        Ok(())
+    })
+}
+
+/// Event-free: never asks for an event or the end.
+///
+/// # Safety
+/// `enter_event_mode` and `terminate` are writable.
+pub unsafe fn completed_integrator_step<M: Model>(c: fmi2Component, enter_event_mode: *mut fmi2Boolean, terminate: *mut fmi2Boolean) -> fmi2Status {
+    call_ok::<M>(c, Function::CompletedIntegratorStep, "fmi2CompletedIntegratorStep", |_| {
+        // SAFETY: single writable flags per the contract.
+        let (event, end) = unsafe { (output_slice(enter_event_mode, 1, "enterEventMode")?, output_slice(terminate, 1, "terminateSimulation")?) };
+        event[0] = 0;
+        end[0] = 0;
+        Ok(())
+    })
+}
+
+pub fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    call_ok::<M>(c, Function::SetTime, "fmi2SetTime", |comp| comp.instance.set_time(time))
+}
+
+/// # Safety
+/// `x` holds `nx` values.
+pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    call_ok::<M>(c, Function::SetContinuousStates, "fmi2SetContinuousStates", |comp| {
+        // SAFETY: per the contract.
+        let x = unsafe { input_slice(x, nx, "x") }?;
+        comp.instance.set_continuous_states(x)
+    })
+}
+
+/// # Safety
+/// `x` has room for `nx` values.
+pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    call_ok::<M>(c, Function::GetContinuousStates, "fmi2GetContinuousStates", |comp| {
+        // SAFETY: per the contract.
+        let x = unsafe { output_slice(x, nx, "x") }?;
+        comp.instance.get_continuous_states(x)
+    })
+}
+
+/// # Safety
+/// `dx` has room for `nx` values.
+pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status {
+    call_ok::<M>(c, Function::GetDerivatives, "fmi2GetDerivatives", |comp| {
+        // SAFETY: per the contract.
+        let dx = unsafe { output_slice(dx, nx, "derivatives") }?;
+        comp.instance.get_derivatives(dx)
+    })
+}
+
+/// # Safety
+/// `nominals` has room for `nx` values.
+pub unsafe fn get_nominals<M: Model>(c: fmi2Component, nominals: *mut fmi2Real, nx: usize) -> fmi2Status {
+    call_ok::<M>(c, Function::GetNominals, "fmi2GetNominalsOfContinuousStates", |comp| {
+        // SAFETY: per the contract.
+        let out = unsafe { output_slice(nominals, nx, "x_nominal") }?;
+        comp.instance.get_nominals(out)
+    })
+}
+
+/// The event indicators: this FMU has none (`numberOfEventIndicators = 0`).
+pub fn get_event_indicators<M: Model>(c: fmi2Component, ni: usize) -> fmi2Status {
+    call_ok::<M>(c, Function::GetContinuousStates, "fmi2GetEventIndicators", |_| {
+        if ni != 0 {
+            return Err(format!("ni = {ni} is not allowed: this FMU has no event indicators (numberOfEventIndicators = 0)"));
+        }
+        Ok(())
     })
 }
 

@@ -2,7 +2,7 @@
 //! Every method checks its arguments completely before it changes anything,
 //! so a refused call leaves the instance as it was.
 
-use crate::model::{CallError, Model, Signals, Step, Success};
+use crate::model::{CallError, Interface, Model, Signals, Step, Success};
 use crate::snapshot::Snapshot;
 use crate::state::State;
 use crate::table::{SharedTable, TableCache};
@@ -13,6 +13,8 @@ pub struct Instance<M: Model> {
     pub state: State,
     pub signals: Signals,
     pub model: M,
+    /// Co-Simulation unless instantiated for Model Exchange.
+    pub interface: Interface,
     table: SharedTable<M::Binding>,
     /// The `resources/` folder from `fmuResourceLocation`, if the host gave a usable one.
     resources: Option<std::path::PathBuf>,
@@ -28,7 +30,13 @@ impl<M: Model> Instance<M> {
         let signals = Signals::start(shared.variables());
         let model = M::new(shared.variables());
         drop(shared);
-        Instance { name, state: State::Instantiated, signals, model, table, resources: None }
+        Instance { name, state: State::Instantiated, signals, model, interface: Interface::CoSimulation, table, resources: None }
+    }
+
+    /// The interface of `fmuType`, told to the model (now and after every reset).
+    pub fn set_interface(&mut self, interface: Interface) {
+        self.interface = interface;
+        self.model.set_interface(interface);
     }
 
     /// Tells the model (now and after every reset) where its resources are.
@@ -52,6 +60,7 @@ impl<M: Model> Instance<M> {
         self.state = State::Instantiated;
         self.signals = Signals::start(table.variables());
         self.model = M::new(table.variables());
+        self.model.set_interface(self.interface);
         if let Some(folder) = &self.resources {
             self.model.set_resource_folder(folder);
         }
@@ -79,7 +88,10 @@ impl<M: Model> Instance<M> {
         signals.time = signals.start_time;
         let outcome = self.model.exit_initialization(&signals)?;
         self.signals = signals;
-        self.state = State::StepComplete;
+        self.state = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         Ok(outcome)
     }
 
@@ -98,6 +110,10 @@ impl<M: Model> Instance<M> {
                     _ => Ok(()),
                 }
             }
+            Causality::Local => Err(format!(
+                "variable {} is a local (a continuous state or its derivative): it cannot be set; the states are set with fmi2SetContinuousStates",
+                v.name
+            )),
             Causality::Input => {
                 if !value.is_finite() {
                     return Err(format!("variable {} = {value:?} is not allowed: inputs must be finite", v.name));
@@ -240,6 +256,99 @@ impl<M: Model> Instance<M> {
         self.signals.slopes = None;
         self.signals.time = current + h;
         Ok(())
+    }
+
+    /// Model Exchange: `nx` must be the number of continuous states.
+    fn check_state_count(&self, n: usize, what: &str) -> Result<(), CallError> {
+        let nx = self.table.get().states().len();
+        if n != nx {
+            return Err(format!("{what} = {n} is not allowed: this FMU has {nx} continuous states (numberOfContinuousStates)"));
+        }
+        Ok(())
+    }
+
+    pub fn enter_event_mode(&mut self) {
+        self.state = State::EventMode;
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) {
+        self.state = State::ContinuousTimeMode;
+    }
+
+    /// `fmi2SetTime`.
+    pub fn set_time(&mut self, time: f64) -> Result<(), CallError> {
+        if !time.is_finite() {
+            return Err(format!("time = {time} is not allowed: it must be finite"));
+        }
+        self.signals.time = time;
+        self.model.set_time(&self.signals);
+        Ok(())
+    }
+
+    /// `fmi2SetContinuousStates`: all finite, all or none.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), CallError> {
+        self.check_state_count(x.len(), "nx")?;
+        if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let table = self.table.get();
+            let name = &table.variables()[table.states()[i].0 as usize].name;
+            return Err(format!("x[{i}] ({name}) = {v} is not allowed: states must be finite"));
+        }
+        self.model.set_continuous_states(x, &self.signals)
+    }
+
+    pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Result<(), CallError> {
+        self.check_state_count(out.len(), "nx")?;
+        self.model.continuous_states(&self.signals, out)
+    }
+
+    pub fn get_derivatives(&mut self, out: &mut [f64]) -> Result<(), CallError> {
+        self.check_state_count(out.len(), "nx")?;
+        self.model.derivatives(&self.signals, out)
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`, from the table.
+    pub fn get_nominals(&self, out: &mut [f64]) -> Result<(), CallError> {
+        self.check_state_count(out.len(), "nx")?;
+        let table = self.table.get();
+        for (o, &(s, _)) in out.iter_mut().zip(table.states()) {
+            *o = table.variables()[s as usize].nominal.unwrap_or(1.0);
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetDirectionalDerivative`: unknowns are outputs (and, in Model
+    /// Exchange, state derivatives), knowns inputs (and states); all checked
+    /// before anything is written.
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seeds: &[f64], out: &mut [f64]) -> Result<(), CallError> {
+        if !M::provides_directional_derivative() {
+            return Err("directional derivatives are not provided (providesDirectionalDerivative = false)".into());
+        }
+        let table = self.table.get();
+        let me = self.interface == Interface::ModelExchange;
+        let mut u = Vec::with_capacity(unknowns.len());
+        for &vr in unknowns {
+            let v = table.variable(vr, Type::Real)?;
+            let derivative = table.derivative_index(v).is_some();
+            if !(v.causality == Causality::Output || (me && derivative)) {
+                let allowed = if me { "outputs and state derivatives" } else { "outputs (state derivatives in Model Exchange)" };
+                return Err(format!("vUnknown_ref: variable {} is not an unknown of a directional derivative: only {allowed}", v.name));
+            }
+            u.push(v);
+        }
+        let mut k = Vec::with_capacity(knowns.len());
+        for (&vr, &seed) in knowns.iter().zip(seeds) {
+            let v = table.variable(vr, Type::Real)?;
+            let state = table.state_index(v).is_some();
+            if !(v.causality == Causality::Input || (me && state)) {
+                let allowed = if me { "inputs and continuous states" } else { "inputs (states in Model Exchange)" };
+                return Err(format!("vKnown_ref: variable {} is not a known of a directional derivative: only {allowed}", v.name));
+            }
+            if !seed.is_finite() {
+                return Err(format!("dvKnown for {} = {seed} is not allowed: it must be finite", v.name));
+            }
+            k.push((v, seed));
+        }
+        self.model.directional_derivative(&u, &k, &self.signals, out)
     }
 
     pub fn capture(&self) -> Snapshot<M> {

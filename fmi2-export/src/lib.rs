@@ -12,7 +12,9 @@
 //! of `fmi2SetRealInputDerivatives`, String parameters (`fmi2SetString`,
 //! `fmi2GetString`), output derivatives for models that give them
 //! ([`Model::max_output_derivative_order`]), the `resources/` folder from
-//! `fmuResourceLocation`, and the generated `modelDescription.xml`,
+//! `fmuResourceLocation`, optional Model Exchange (continuous states,
+//! derivatives, no events: [`Model::model_exchange`]) and directional
+//! derivatives ([`Model::directional_derivative`]), and the generated `modelDescription.xml`,
 //! documentation and `.fmu` package ([`package::main`]).
 
 pub mod documentation;
@@ -30,7 +32,7 @@ pub mod variable;
 pub mod xml;
 
 pub use fmi_sys;
-pub use model::{CallError, Model, Signals, Step, Success};
+pub use model::{CallError, Interface, Model, Signals, Step, Success};
 pub use snapshot::{Reader, Writer};
 pub use state::State;
 pub use table::{guid_of, Table, TableCache};

@@ -73,6 +73,13 @@ pub struct Step<'a> {
     pub inputs_end: &'a [f64],
 }
 
+/// The interface an instance was made for (`fmuType` of `fmi2Instantiate`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
 /// A model made an FMU by [`crate::export_fmu!`].
 ///
 /// Contract: every method that returns `Err` leaves the model as it was, so
@@ -158,4 +165,51 @@ pub trait Model: Sized + Send + 'static {
 
     /// The body of `documentation/index.html` (HTML); the shell adds the variable list.
     fn documentation() -> String;
+
+    // Model Exchange, optional: a model that gives it declares its continuous
+    // states in the table ([`crate::TableBuilder::state`]) and implements these.
+
+    /// Whether the FMU offers Model Exchange (`<ModelExchange>` beside `<CoSimulation>`).
+    fn model_exchange() -> bool {
+        false
+    }
+
+    /// The interface of this instance, told after `fmi2Instantiate` and `fmi2Reset`.
+    fn set_interface(&mut self, _interface: Interface) {}
+
+    /// The continuous states, in the order of the table's derivatives.
+    fn continuous_states(&mut self, _signals: &Signals, _out: &mut [f64]) -> Result<(), CallError> {
+        Err("this FMU has no continuous states (Co-Simulation only)".into())
+    }
+
+    /// Takes the master's continuous states (finite, checked by the shell).
+    fn set_continuous_states(&mut self, _x: &[f64], _signals: &Signals) -> Result<(), CallError> {
+        Err("this FMU has no continuous states (Co-Simulation only)".into())
+    }
+
+    /// The state derivatives now.
+    fn derivatives(&mut self, _signals: &Signals, _out: &mut [f64]) -> Result<(), CallError> {
+        Err("this FMU has no continuous states (Co-Simulation only)".into())
+    }
+
+    /// The master moved time on (`fmi2SetTime`; `signals.time` is the new time).
+    fn set_time(&mut self, _signals: &Signals) {}
+
+    /// For `ModelStructure`: each state derivative's value reference with
+    /// the states and inputs it depends on. Default: none (no Model Exchange).
+    fn derivative_dependencies(_variables: &[Variable<Self::Binding>]) -> Vec<(u32, Vec<u32>)> {
+        Vec::new()
+    }
+
+    /// `providesDirectionalDerivative`: whether [`Model::directional_derivative`] is given.
+    fn provides_directional_derivative() -> bool {
+        false
+    }
+
+    /// `fmi2GetDirectionalDerivative`: `out[i]` = Σ_j ∂unknowns[i]/∂knowns[j] · seed_j,
+    /// now; unknowns are outputs or state derivatives, knowns inputs or
+    /// states (checked by the shell against the interface).
+    fn directional_derivative(&mut self, _unknowns: &[&Variable<Self::Binding>], _knowns: &[(&Variable<Self::Binding>, f64)], _signals: &Signals, _out: &mut [f64]) -> Result<(), CallError> {
+        Err("directional derivatives are not provided (providesDirectionalDerivative = false)".into())
+    }
 }

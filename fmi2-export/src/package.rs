@@ -12,13 +12,19 @@ use zip::write::SimpleFileOptions;
 use crate::documentation::index_html;
 use crate::model::Model;
 use crate::table::Table;
-use crate::xml::model_description_xml;
+use crate::xml::{model_description_xml_with, Capabilities};
 
 /// The generated `modelDescription.xml` of `M`.
 pub fn xml_of<M: Model>() -> String {
     let table = Table::new(M::describe());
     let deps = M::output_dependencies(table.variables());
-    model_description_xml(&table, &deps, M::max_output_derivative_order())
+    let capabilities = Capabilities {
+        max_output_derivative_order: M::max_output_derivative_order(),
+        model_exchange: M::model_exchange(),
+        directional_derivatives: M::provides_directional_derivative(),
+        derivative_dependencies: M::derivative_dependencies(table.variables()),
+    };
+    model_description_xml_with(&table, &deps, &capabilities)
 }
 
 /// The generated `documentation/index.html` of `M`.

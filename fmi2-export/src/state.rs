@@ -1,5 +1,8 @@
-//! The FMI 2.0 Co-Simulation state machine (standard, section 4.2.4): which
-//! function may be called in which state.
+//! The FMI 2.0 state machines, Co-Simulation (standard, section 4.2.4) and
+//! Model Exchange (section 3.2.3): which function may be called in which
+//! state. The two interfaces share the states up to initialisation and from
+//! termination on; `StepComplete` is Co-Simulation's, `EventMode` and
+//! `ContinuousTimeMode` are Model Exchange's, so one mask per function serves both.
 
 use std::fmt;
 
@@ -13,11 +16,15 @@ pub enum State {
     Error,
     /// A function returned `fmi2Fatal`: only free remains.
     Fatal,
+    /// Model Exchange: after initialisation and at events (this FMU has none).
+    EventMode,
+    /// Model Exchange: the master's solver integrates the continuous states.
+    ContinuousTimeMode,
 }
 
 impl State {
-    fn bit(self) -> u8 {
-        1 << (self as u8)
+    fn bit(self) -> u16 {
+        1 << (self as u16)
     }
 
     /// Numeric code used in serialised states.
@@ -26,7 +33,7 @@ impl State {
     }
 
     pub fn from_code(code: u8) -> Option<State> {
-        [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error, State::Fatal]
+        [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error, State::Fatal, State::EventMode, State::ContinuousTimeMode]
             .into_iter()
             .find(|s| s.code() == code)
     }
@@ -41,6 +48,8 @@ impl fmt::Display for State {
             State::Terminated => "Terminated",
             State::Error => "Error",
             State::Fatal => "Fatal",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
         })
     }
 }
@@ -64,26 +73,46 @@ pub enum Function {
     CancelStep,
     GetStatus,
     GetDirectionalDerivative,
+    // Model Exchange only.
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominals,
 }
 
 impl Function {
     /// States in which the function may be called.
-    fn allowed(self) -> u8 {
+    fn allowed(self) -> u16 {
         use State::*;
-        let any = Instantiated.bit() | InitializationMode.bit() | StepComplete.bit() | Terminated.bit() | Error.bit();
+        let me = EventMode.bit() | ContinuousTimeMode.bit();
+        let running = StepComplete.bit() | me;
+        let any = Instantiated.bit() | InitializationMode.bit() | running | Terminated.bit() | Error.bit();
         match self {
             Function::SetDebugLogging | Function::Reset | Function::FmuState => any,
             Function::FreeInstance => any | Fatal.bit(),
             Function::SetupExperiment | Function::EnterInitializationMode => Instantiated.bit(),
             Function::ExitInitializationMode => InitializationMode.bit(),
-            Function::Terminate | Function::DoStep => StepComplete.bit(),
+            Function::Terminate => running,
+            Function::DoStep => StepComplete.bit(),
             // Only in stepInProgress, which this FMU (never asynchronous) never enters.
             Function::CancelStep => 0,
-            Function::GetValue | Function::GetDirectionalDerivative => InitializationMode.bit() | StepComplete.bit() | Terminated.bit() | Error.bit(),
-            Function::SetValue => Instantiated.bit() | InitializationMode.bit() | StepComplete.bit(),
+            Function::GetValue | Function::GetDirectionalDerivative => InitializationMode.bit() | running | Terminated.bit() | Error.bit(),
+            // Parameters only before initialisation (checked per variable), inputs at any time.
+            Function::SetValue => Instantiated.bit() | InitializationMode.bit() | running,
             Function::SetRealInputDerivatives => Instantiated.bit() | InitializationMode.bit() | StepComplete.bit(),
             Function::GetRealOutputDerivatives => StepComplete.bit() | Terminated.bit() | Error.bit(),
             Function::GetStatus => StepComplete.bit() | Terminated.bit(),
+            Function::EnterEventMode | Function::SetTime => me,
+            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => EventMode.bit(),
+            Function::CompletedIntegratorStep | Function::SetContinuousStates => ContinuousTimeMode.bit(),
+            Function::GetContinuousStates => InitializationMode.bit() | me | Terminated.bit() | Error.bit(),
+            Function::GetDerivatives => me | Terminated.bit() | Error.bit(),
+            Function::GetNominals => Instantiated.bit() | me | Terminated.bit() | Error.bit(),
         }
     }
 

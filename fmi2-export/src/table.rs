@@ -51,6 +51,8 @@ pub struct Table<B> {
     pub guid: String,
     /// For each value reference, its index among the Real inputs.
     input_slot: Vec<Option<usize>>,
+    /// Model Exchange: `(state, derivative)` value references, in the order of the state vector.
+    states: Vec<(u32, u32)>,
 }
 
 impl<B: std::fmt::Debug> Table<B> {
@@ -69,8 +71,14 @@ impl<B: std::fmt::Debug> Table<B> {
                 input_slot.push(None);
             }
         }
+        let states: Vec<(u32, u32)> = description.variables.iter().filter_map(|v| v.derivative_of.map(|s| (s, v.value_reference))).collect();
+        for &(s, d) in &states {
+            let state = &description.variables[s as usize];
+            assert!(state.causality == Causality::Local && state.ty == Type::Real, "{}: a state must be a Real local", state.name);
+            assert_eq!(description.variables[d as usize].causality, Causality::Local, "derivatives are locals");
+        }
         let guid = guid_of(&description);
-        Table { description, guid, input_slot }
+        Table { description, guid, input_slot, states }
     }
 }
 
@@ -84,6 +92,21 @@ impl<B> Table<B> {
     }
 
     /// Index of `v` among the inputs, if it is one.
+    /// Model Exchange: `(state, derivative)` value references in state-vector order.
+    pub fn states(&self) -> &[(u32, u32)] {
+        &self.states
+    }
+
+    /// The position of a state in the state vector.
+    pub fn state_index(&self, v: &Variable<B>) -> Option<usize> {
+        self.states.iter().position(|&(s, _)| s == v.value_reference)
+    }
+
+    /// The position of a derivative's state in the state vector.
+    pub fn derivative_index(&self, v: &Variable<B>) -> Option<usize> {
+        self.states.iter().position(|&(_, d)| d == v.value_reference)
+    }
+
     pub fn input_slot(&self, v: &Variable<B>) -> Option<usize> {
         self.input_slot.get(v.value_reference as usize).copied().flatten()
     }

@@ -10,6 +10,8 @@ pub enum Causality {
     CalculatedParameter,
     Input,
     Output,
+    /// A continuous state or a state derivative (Model Exchange): read, never set.
+    Local,
 }
 
 impl Causality {
@@ -19,6 +21,7 @@ impl Causality {
             Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -126,6 +129,10 @@ pub struct Variable<B> {
     pub text_start: Option<String>,
     /// Checked by the shell on every set (`None`: the model checks, or anything finite for inputs).
     pub range: Option<Range>,
+    /// A state derivative: the value reference of its state (Model Exchange).
+    pub derivative_of: Option<u32>,
+    /// `nominal` of a continuous state (Model Exchange; solvers scale by it).
+    pub nominal: Option<f64>,
     pub binding: B,
 }
 
@@ -134,7 +141,7 @@ impl<B> Variable<B> {
     pub fn variability(&self) -> &'static str {
         match self.causality {
             Causality::Parameter | Causality::CalculatedParameter => "fixed",
-            Causality::Input | Causality::Output => "continuous",
+            Causality::Input | Causality::Output | Causality::Local => "continuous",
         }
     }
 }
@@ -171,10 +178,21 @@ impl<B> TableBuilder<B> {
         self.push(name, Causality::Output, Type::Real, unit, description, None, None, binding)
     }
 
+    /// A continuous state (local, computed at initialisation) and its
+    /// derivative, named `der(name)`, for Model Exchange.
+    pub fn state(&mut self, name: &str, unit: &'static str, derivative_unit: &'static str, nominal: f64, description: &str, state: B, derivative: B) -> &mut Self {
+        self.push(name, Causality::Local, Type::Real, unit, description, None, None, state);
+        let state_vr = self.0.last().expect("just pushed").value_reference;
+        self.0.last_mut().expect("just pushed").nominal = Some(nominal);
+        self.push(&format!("der({name})"), Causality::Local, Type::Real, derivative_unit, &format!("Time derivative of {name}"), None, None, derivative);
+        self.0.last_mut().expect("just pushed").derivative_of = Some(state_vr);
+        self
+    }
+
     #[allow(clippy::too_many_arguments)]
     pub fn push(&mut self, name: &str, causality: Causality, ty: Type, unit: &'static str, description: &str, start: Option<f64>, range: Option<Range>, binding: B) -> &mut Self {
         let value_reference = self.0.len() as u32;
-        self.0.push(Variable { name: name.to_owned(), value_reference, causality, ty, unit, display_unit: None, description: description.to_owned(), start, text_start: None, range, binding });
+        self.0.push(Variable { name: name.to_owned(), value_reference, causality, ty, unit, display_unit: None, description: description.to_owned(), start, text_start: None, range, derivative_of: None, nominal: None, binding });
         self
     }
 

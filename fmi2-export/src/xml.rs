@@ -33,6 +33,10 @@ pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
         "1/s" => [0, 0, -1, 0],
         "m/s" => [0, 1, -1, 0],
         "rad/s" => [0, 0, -1, 1],
+        "rad/s2" => [0, 0, -2, 1],
+        "N/s" => [1, 1, -3, 0],
+        "m2/s3" => [0, 2, -3, 0],
+        "m2/s4" => [0, 2, -4, 0],
         "m/s2" => [0, 1, -2, 0],
         "kg" => [1, 0, 0, 0],
         "kg.m2" => [1, 2, 0, 0],
@@ -58,8 +62,26 @@ pub fn start_literal<B>(v: &Variable<B>) -> Option<String> {
     })
 }
 
+/// What the FMU offers beyond Co-Simulation, for the XML.
+#[derive(Debug, Clone, Default)]
+pub struct Capabilities {
+    pub max_output_derivative_order: u32,
+    /// `<ModelExchange>` beside `<CoSimulation>`.
+    pub model_exchange: bool,
+    pub directional_derivatives: bool,
+    /// `ModelStructure/Derivatives`: each derivative's value reference with its dependencies.
+    pub derivative_dependencies: Vec<(u32, Vec<u32>)>,
+}
+
 fn type_element<B>(v: &Variable<B>) -> String {
     let mut attrs = String::new();
+    if let Some(state) = v.derivative_of {
+        // 1-based position in ModelVariables (value reference = position).
+        let _ = write!(attrs, " derivative=\"{}\"", state + 1);
+    }
+    if let Some(nominal) = v.nominal {
+        let _ = write!(attrs, " nominal=\"{}\"", double(nominal));
+    }
     if let Some(start) = start_literal(v) {
         let _ = write!(attrs, " start=\"{}\"", escape(&start));
     }
@@ -80,6 +102,13 @@ fn type_element<B>(v: &Variable<B>) -> String {
 /// The whole document; `dependencies` as from [`crate::Model::output_dependencies`].
 /// Panics on a unit without a base-unit definition (a table bug, found when packaging).
 pub fn model_description_xml<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>)], max_output_derivative_order: u32) -> String {
+    model_description_xml_with(table, dependencies, &Capabilities { max_output_derivative_order, ..Capabilities::default() })
+}
+
+/// The whole document for an FMU with the given capabilities.
+pub fn model_description_xml_with<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>)], capabilities: &Capabilities) -> String {
+    let max_output_derivative_order = capabilities.max_output_derivative_order;
+    let directional = capabilities.directional_derivatives;
     let d = &table.description;
     let vars = table.variables();
     let id = d.model_identifier;
@@ -94,9 +123,15 @@ pub fn model_description_xml<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>
         d.version,
         env!("CARGO_PKG_VERSION")
     );
+    if capabilities.model_exchange {
+        let _ = writeln!(
+            w,
+            r#"  <ModelExchange modelIdentifier="{id}" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{directional}"/>"#
+        );
+    }
     let _ = writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="{}" maxOutputDerivativeOrder="{max_output_derivative_order}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="{}" maxOutputDerivativeOrder="{max_output_derivative_order}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{directional}"/>"#,
         d.can_interpolate_inputs
     );
 
@@ -135,7 +170,8 @@ pub fn model_description_xml<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>
     for (i, v) in vars.iter().enumerate() {
         let initial = match v.causality {
             Causality::Parameter => " initial=\"exact\"",
-            Causality::CalculatedParameter => " initial=\"calculated\"",
+            // States start from the model's initialisation (at rest), derivatives follow.
+            Causality::CalculatedParameter | Causality::Local => " initial=\"calculated\"",
             Causality::Input | Causality::Output => "",
         };
         let _ = writeln!(w, "    <!-- index {} -->", i + 1);
@@ -163,8 +199,16 @@ pub fn model_description_xml<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>
         let _ = writeln!(w, "      <Unknown index=\"{}\" dependencies=\"{}\"/>", index(*vr), deps.join(" "));
     }
     let _ = writeln!(w, "    </Outputs>");
+    if !capabilities.derivative_dependencies.is_empty() {
+        let _ = writeln!(w, "    <Derivatives>");
+        for (vr, deps) in &capabilities.derivative_dependencies {
+            let deps: Vec<String> = deps.iter().map(|&d| index(d).to_string()).collect();
+            let _ = writeln!(w, "      <Unknown index=\"{}\" dependencies=\"{}\"/>", index(*vr), deps.join(" "));
+        }
+        let _ = writeln!(w, "    </Derivatives>");
+    }
     let _ = writeln!(w, "    <InitialUnknowns>");
-    for v in vars.iter().filter(|v| matches!(v.causality, Causality::Output | Causality::CalculatedParameter)) {
+    for v in vars.iter().filter(|v| matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local)) {
         let _ = writeln!(w, "      <Unknown index=\"{}\"/>", index(v.value_reference));
     }
     let _ = writeln!(w, "    </InitialUnknowns>");

@@ -4,13 +4,14 @@
 //! delay line and the calculated parameters. Every method checks completely
 //! before it changes anything, so a refused call leaves the instance as it was.
 
-use fmi2_export::{CallError, Causality, Model, Reader, Signals, State, Step, Success, Type, Variable, Writer};
+use fmi2_export::{CallError, Causality, Interface, Model, Reader, Signals, State, Step, Success, Type, Variable, Writer};
 use model_description::{Binding, Calculated};
 use railvehicle::stability::{critical_speed, max_real_eigenvalue, NoEigenvalues, INSTABILITY_THRESHOLD};
-use railvehicle::{Inputs, Outputs, Parameters, Ports, Simulator, Vehicle, NP, NU, N_INPUTS};
+use railvehicle::{Inputs, Outputs, Parameters, Ports, Simulator, SimulatorState, Vehicle, NP, NU, N_INPUTS};
 
 use crate::delay::{DelayLine, Segment};
 use crate::snapshot::Saved;
+use railvehicle::continuous::{ContinuousVehicle, SlotMap, N_SLOTS};
 
 pub struct VehicleInstance {
     pub(crate) params: Parameters,
@@ -24,6 +25,8 @@ pub struct VehicleInstance {
     critical: Option<Result<f64, NoEigenvalues>>,
     /// The Real inputs and outputs (binding, value reference), which must stay finite.
     signals: Vec<(Binding, u32)>,
+    /// Model Exchange: the master's solver integrates, and delays the rear inputs.
+    interface: Interface,
 }
 
 /// The shell's inputs (table order) as the model's input vector:
@@ -100,7 +103,66 @@ impl VehicleInstance {
                 Some(v) => v,
                 None => self.sim.ay_rms(),
             },
+            Binding::State(k) => self.full_state()[k],
+            Binding::Derivative(k) => self.full_derivatives(signals)[k],
         })
+    }
+
+    /// The model state on the full vector of Model Exchange (`railvehicle::continuous`).
+    fn full_state(&self) -> [f64; N_SLOTS] {
+        let state = self.sim.state();
+        SlotMap::new(self.sim.vehicle()).gather(&state.x, state.ay_squared_integral)
+    }
+
+    fn full_derivatives(&self, signals: &Signals) -> [f64; N_SLOTS] {
+        let slots = SlotMap::new(self.sim.vehicle());
+        let state = self.sim.state();
+        let cv = ContinuousVehicle { vehicle: self.sim.vehicle(), slots: &slots };
+        cv.derivatives(&slots.gather(&state.x, state.ay_squared_integral), &self.effective_inputs(signals))
+    }
+
+    /// A direction of the inputs as the model sees it: with the FMU's delay
+    /// the rear inputs are the recorded history (fixed now), or, before
+    /// anything was recorded, the front inputs themselves.
+    fn effective_direction(&self, du: [f64; N_INPUTS]) -> Inputs {
+        let mut d = du;
+        if self.delay_rear {
+            let rear = if self.history.segments().next().is_none() { [du[0], du[1], du[2]] } else { [0.0; 3] };
+            d[3..NU].copy_from_slice(&rear);
+        }
+        Inputs::from_vector(d)
+    }
+
+    /// The exact directional derivative of `unknowns` along the seeds of
+    /// `knowns` (inputs and states), from the model's matrices.
+    fn directional(&mut self, unknowns: &[&Variable<Binding>], knowns: &[(&Variable<Binding>, f64)], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        let mut du = [0.0; N_INPUTS];
+        let mut dfull = [0.0; N_SLOTS];
+        for (v, seed) in knowns {
+            match v.binding {
+                Binding::Input(j) => du[j] += seed,
+                Binding::State(k) => dfull[k] += seed,
+                _ => return Err(format!("variable {} is not an input or a state", v.name)),
+            }
+        }
+        let slots = SlotMap::new(self.sim.vehicle());
+        let cv = ContinuousVehicle { vehicle: self.sim.vehicle(), slots: &slots };
+        let state = self.sim.state();
+        let full = slots.gather(&state.x, state.ay_squared_integral);
+        let (u, du) = (self.effective_inputs(signals), self.effective_direction(du));
+        let (dx, d_integral) = slots.scatter(&dfull);
+        let along = cv.outputs_along(&state.x, &u, &dx, &du);
+        let derivatives = cv.derivatives_along(&full, &u, &dfull, &du);
+        let rms = self.sim.ay_rms();
+        for (o, v) in out.iter_mut().zip(unknowns) {
+            *o = match v.binding {
+                // ayRms = sqrt(I / t): dI / (2 t ayRms); at I = 0 (no motion yet) its one-sided slope is infinite, read as 0.
+                Binding::Output(q) => q.eval(&along).unwrap_or(if rms > 0.0 { d_integral / (2.0 * state.time * rms) } else { 0.0 }),
+                Binding::Derivative(k) => derivatives[k],
+                _ => return Err(format!("variable {} is not an output or a state derivative", v.name)),
+            };
+        }
+        Ok(())
     }
 
     /// The inputs the model sees now: the rear track from the delay line when
@@ -211,7 +273,17 @@ impl Model for VehicleInstance {
             .filter(|v| v.ty == Type::Real && matches!(v.causality, Causality::Input | Causality::Output))
             .map(|v| (v.binding, v.value_reference))
             .collect();
-        VehicleInstance { sim: Simulator::new(&params), params, delay_rear: false, history: DelayLine::default(), outputs: None, stability: None, critical: None, signals }
+        VehicleInstance {
+            sim: Simulator::new(&params),
+            params,
+            delay_rear: false,
+            history: DelayLine::default(),
+            outputs: None,
+            stability: None,
+            critical: None,
+            signals,
+            interface: Interface::CoSimulation,
+        }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
@@ -240,6 +312,11 @@ impl Model for VehicleInstance {
         } else {
             None
         };
+        if self.interface == Interface::ModelExchange && changes.iter().any(|(v, value)| v.binding == Binding::DelayRearInputs && *value != 0.0) {
+            return Err("delayRearInputs = true is not available in Model Exchange: there the master delays the rear inputs itself \
+(track2.* = track1.* delayed by Td = 2 lwx / V, e.g. Simulink's Transport Delay block); Co-Simulation has the FMU's own delay"
+                .into());
+        }
         let undo_delay = self.delay_rear;
         for (v, value) in changes {
             if v.binding == Binding::DelayRearInputs {
@@ -321,5 +398,54 @@ impl Model for VehicleInstance {
 
     fn documentation() -> String {
         model_description::documentation::body()
+    }
+
+    fn model_exchange() -> bool {
+        true
+    }
+
+    fn set_interface(&mut self, interface: Interface) {
+        self.interface = interface;
+    }
+
+    fn continuous_states(&mut self, _signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        out.copy_from_slice(&self.full_state());
+        Ok(())
+    }
+
+    /// Slots the layout lacks are ignored; the integral behind `carbody.ayRms`
+    /// is kept at 0 or above (a solver's round-off may dip it below).
+    fn set_continuous_states(&mut self, x: &[f64], signals: &Signals) -> Result<(), CallError> {
+        let full: [f64; N_SLOTS] = x.try_into().map_err(|_| format!("{} states given, {N_SLOTS} expected", x.len()))?;
+        let (x, integral) = SlotMap::new(self.sim.vehicle()).scatter(&full);
+        let state = SimulatorState { x, time: signals.time - signals.start_time, ay_squared_integral: integral.max(0.0) };
+        self.sim.restore(state)?;
+        self.invalidate();
+        Ok(())
+    }
+
+    fn derivatives(&mut self, signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        out.copy_from_slice(&self.full_derivatives(signals));
+        Ok(())
+    }
+
+    /// The running RMS divides by the time since the start.
+    fn set_time(&mut self, signals: &Signals) {
+        let mut state = self.sim.state().clone();
+        state.time = signals.time - signals.start_time;
+        self.sim.restore(state).expect("the same state at a finite time");
+        self.invalidate();
+    }
+
+    fn derivative_dependencies(_variables: &[Variable<Binding>]) -> Vec<(u32, Vec<u32>)> {
+        model_description::shell::derivative_dependencies()
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    fn directional_derivative(&mut self, unknowns: &[&Variable<Binding>], knowns: &[(&Variable<Binding>, f64)], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        self.directional(unknowns, knowns, signals, out)
     }
 }

@@ -99,7 +99,7 @@ impl Saved {
     /// not (an astronomical track offset, say): restoring it would give the
     /// host fmi2OK with infinite numbers.
     fn check_outputs(&self, state: State, signals: &Signals) -> Result<(), String> {
-        if !matches!(state, State::InitializationMode | State::StepComplete | State::Terminated | State::Error) {
+        if !matches!(state, State::InitializationMode | State::StepComplete | State::EventMode | State::ContinuousTimeMode | State::Terminated | State::Error) {
             return Ok(());
         }
         let mut probe = <VehicleInstance as fmi2_export::Model>::new(&model_description::shell::describe().variables);

@@ -28,7 +28,7 @@ fn a_null_logger_or_null_callbacks_are_refused() {
 fn refused_instantiations_say_why() {
     let cases: [(Args, &str); 3] = [
         (Args { guid: Some(c"{wrong}".to_owned()), ..Args::default() }, "fmuGUID"),
-        (Args { fmu_type: fmi2Type_fmi2ModelExchange, ..Args::default() }, "Co-Simulation only"),
+        (Args { fmu_type: 7, ..Args::default() }, "fmi2ModelExchange = 0 or fmi2CoSimulation = 1"),
         (Args { name: Some(CString::default()), ..Args::default() }, "instanceName"),
     ];
     for (args, why) in cases {

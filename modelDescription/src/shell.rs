@@ -26,6 +26,7 @@ fn row(v: Row) -> Variable<Binding> {
         crate::Causality::CalculatedParameter => Causality::CalculatedParameter,
         crate::Causality::Input => Causality::Input,
         crate::Causality::Output => Causality::Output,
+        crate::Causality::Local => Causality::Local,
     };
     let ty = match v.ty {
         crate::Type::Real => Type::Real,
@@ -43,6 +44,12 @@ fn row(v: Row) -> Variable<Binding> {
         description: v.description,
         start: v.start,
         text_start: None,
+        // A derivative follows its state in the table.
+        derivative_of: matches!(v.binding, Binding::Derivative(_)).then(|| v.value_reference - 1),
+        nominal: match v.binding {
+            Binding::State(k) => Some(railvehicle::continuous::SLOTS[k].nominal),
+            _ => None,
+        },
         binding: v.binding,
     }
 }
@@ -54,6 +61,11 @@ pub fn describe() -> Description<Binding> {
     let variables: Vec<_> = rows.into_iter().map(row).collect();
     // The shell hands the model its inputs in table order: Input(j) must be the j-th input.
     debug_assert!(variables.iter().filter(|v| v.causality == Causality::Input).enumerate().all(|(k, v)| v.binding == Binding::Input(k)));
+    debug_assert!(variables.iter().all(|v| match (v.binding, v.derivative_of) {
+        (Binding::Derivative(k), Some(s)) => variables[s as usize].binding == Binding::State(k),
+        (Binding::Derivative(_), None) => false,
+        _ => true,
+    }));
     Description {
         model_identifier: crate::MODEL_IDENTIFIER,
         description: "Two-axle, six-degree-of-freedom lateral railway vehicle with inerter-based primary suspensions (Ly1-Ly6, Lx1/Lx2 Hall-Bush), linear Kalker creep, wear number T-gamma and running RMS carbody acceleration".into(),
@@ -70,15 +82,25 @@ pub fn describe() -> Description<Binding> {
     }
 }
 
-/// `ModelStructure`'s output dependencies in value references.
+/// `ModelStructure`'s output dependencies in value references (inputs and states).
 pub fn dependencies() -> Vec<(u32, Vec<u32>)> {
     crate::dependencies::output_dependencies().into_iter().map(|(v, deps)| (v.value_reference, deps)).collect()
 }
 
+/// `ModelStructure`'s state-derivative dependencies in value references.
+pub fn derivative_dependencies() -> Vec<(u32, Vec<u32>)> {
+    crate::dependencies::derivative_dependencies().into_iter().map(|(v, deps)| (v.value_reference, deps)).collect()
+}
+
+/// What the vehicle offers besides Co-Simulation: Model Exchange and exact
+/// directional derivatives; no output derivatives (maxOutputDerivativeOrder = 0).
+pub fn capabilities() -> fmi2_export::xml::Capabilities {
+    fmi2_export::xml::Capabilities { max_output_derivative_order: 0, model_exchange: true, directional_derivatives: true, derivative_dependencies: derivative_dependencies() }
+}
+
 /// The whole `modelDescription.xml`.
 pub fn model_description_xml() -> String {
-    // The vehicle gives no output derivatives (maxOutputDerivativeOrder = 0).
-    fmi2_export::xml::model_description_xml(&Table::new(describe()), &dependencies(), 0)
+    fmi2_export::xml::model_description_xml_with(&Table::new(describe()), &dependencies(), &capabilities())
 }
 
 /// The whole `documentation/index.html`.

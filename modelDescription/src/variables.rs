@@ -13,6 +13,8 @@ pub enum Causality {
     CalculatedParameter,
     Input,
     Output,
+    /// A continuous state or its derivative (Model Exchange).
+    Local,
 }
 
 impl Causality {
@@ -22,6 +24,7 @@ impl Causality {
             Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -176,6 +179,10 @@ pub enum Binding {
     Input(usize),
     Calculated(Calculated),
     Output(OutputQuantity),
+    /// Slot `k` of the full state vector (`railvehicle::continuous::SLOTS`).
+    State(usize),
+    /// The time derivative of slot `k`.
+    Derivative(usize),
 }
 
 /// One row of the table.
@@ -199,7 +206,7 @@ impl Variable {
     pub fn variability(&self) -> &'static str {
         match self.causality {
             Causality::Parameter | Causality::CalculatedParameter => "fixed",
-            Causality::Input | Causality::Output => "continuous",
+            Causality::Input | Causality::Output | Causality::Local => "continuous",
         }
     }
 
@@ -363,7 +370,20 @@ pub fn build_table() -> Vec<Variable> {
         );
     }
     ports(&mut b);
+    states(&mut b);
     b.0
+}
+
+/// Model Exchange's continuous states, each followed by its derivative,
+/// after everything else so that the other variables keep their value
+/// references: the full state vector of every layout
+/// (`railvehicle::continuous::SLOTS`; a slot the layout lacks stays 0).
+fn states(b: &mut Builder) {
+    for (k, s) in railvehicle::continuous::SLOTS.iter().enumerate() {
+        let name = format!("state.{}", s.name);
+        b.push(name.clone(), Causality::Local, Type::Real, s.unit, format!("Continuous state (Model Exchange): {}", s.description), None, Binding::State(k));
+        b.push(format!("der({name})"), Causality::Local, Type::Real, s.derivative_unit, format!("Time derivative of {name}"), None, Binding::Derivative(k));
+    }
 }
 
 /// The co-simulation ports (MODEL.md, "Ports for co-simulation"), after the

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2FMUstate)
 from fmpy import calloc, free
 
@@ -165,16 +165,18 @@ def _status(fn, *args):
 
 
 class Instance:
-    """One FMI 2.0 CS instance; every call returns the fmi2Status."""
+    """One FMI 2.0 instance, Co-Simulation unless model_exchange; every call
+    returns the fmi2Status."""
 
     def __init__(self, f: FmuFile, name: str | None = None, logging_on: bool = True,
-                 guid: str | None = None, callbacks=None):
+                 guid: str | None = None, callbacks=None, model_exchange: bool = False):
         self.f = f
         self.name = name or f"railsim-test-{next(_counter)}"
         LOGS.clear(self.name)
-        self.fmu = FMU2Slave(guid=guid or f.md.guid, unzipDirectory=f.unzipdir,
-                             modelIdentifier=f.md.coSimulation.modelIdentifier,
-                             instanceName=self.name)
+        kind = FMU2Model if model_exchange else FMU2Slave
+        self.fmu = kind(guid=guid or f.md.guid, unzipDirectory=f.unzipdir,
+                        modelIdentifier=f.md.coSimulation.modelIdentifier,
+                        instanceName=self.name)
         self.fmu.instantiate(callbacks=callbacks or LOGS.callbacks, loggingOn=logging_on)
         self.c = self.fmu.component
         self.time = 0.0
@@ -361,3 +363,72 @@ def structured_input(t, columns: dict[str, np.ndarray]) -> np.ndarray:
     for n, v in columns.items():
         arr[n] = v
     return arr
+
+
+class MeInstance(Instance):
+    """A Model Exchange instance with the calls of chapter 3."""
+
+    def __init__(self, f: FmuFile, **kw):
+        super().__init__(f, model_exchange=True, **kw)
+        self.nx = f.md.numberOfContinuousStates
+
+    def event_info(self):
+        from fmpy.fmi2 import fmi2EventInfo
+        info = fmi2EventInfo()
+        return _status(self.fmu.fmi2NewDiscreteStates, self.c, byref(info)), info
+
+    def enter_event_mode(self):
+        return _status(self.fmu.fmi2EnterEventMode, self.c)
+
+    def enter_ct_mode(self):
+        return _status(self.fmu.fmi2EnterContinuousTimeMode, self.c)
+
+    def set_time(self, t):
+        st = _status(self.fmu.fmi2SetTime, self.c, t)
+        if st <= WARNING:
+            self.time = t
+        return st
+
+    def _array(self, fn, n=None):
+        n = self.nx if n is None else n
+        out = (c_double * max(n, 1))()
+        return _status(fn, self.c, out, n), np.array(out[:n])
+
+    def states(self):
+        return self._array(self.fmu.fmi2GetContinuousStates)
+
+    def derivatives(self, n=None):
+        return self._array(self.fmu.fmi2GetDerivatives, n)
+
+    def nominals(self, n=None):
+        return self._array(self.fmu.fmi2GetNominalsOfContinuousStates, n)
+
+    def set_states(self, x):
+        vals = (c_double * max(len(x), 1))(*x)
+        return _status(self.fmu.fmi2SetContinuousStates, self.c, vals, len(x))
+
+    def completed_step(self):
+        enter, end = c_int(7), c_int(7)
+        st = _status(self.fmu.fmi2CompletedIntegratorStep, self.c, 1, byref(enter), byref(end))
+        return st, enter.value, end.value
+
+    def start(self, params: dict | None = None):
+        """Initialised and in continuous-time mode."""
+        st = self.initialize(params)
+        assert st <= WARNING, self.errors()
+        st2, info = self.event_info()
+        assert st2 == OK and not info.newDiscreteStatesNeeded and not info.nextEventTimeDefined
+        assert self.enter_ct_mode() == OK, self.errors()
+        return st
+
+    def directional(self, unknowns, knowns, seeds):
+        n, m = len(unknowns), len(knowns)
+        out = (c_double * max(n, 1))()
+        st = _status(self.fmu.fmi2GetDirectionalDerivative, self.c, self._vrs(unknowns), n, self._vrs(knowns), m,
+                     (c_double * max(m, 1))(*seeds), out)
+        return st, np.array(out[:n])
+
+
+def directional(inst: Instance, unknowns, knowns, seeds):
+    """fmi2GetDirectionalDerivative on any instance: (status, values)."""
+    return MeInstance.directional(inst, unknowns, knowns, seeds)

@@ -143,13 +143,13 @@ def test_documentation_lists_every_variable_and_cites_the_paper(fmu_file):
 
 # ------------------------------------------------------------- the interface
 def test_identity_and_capabilities(fmu_file):
-    """Names, FMI version, CS only, capability flags and DefaultExperiment."""
+    """Names, FMI version, both interfaces, capability flags and DefaultExperiment."""
     md = fmu_file.md
     assert md.fmiVersion == "2.0"
     assert md.modelName == "TwoAxleRailVehicle"
     assert md.guid
     cs = md.coSimulation
-    assert cs is not None and md.modelExchange is None
+    assert cs is not None and md.modelExchange.modelIdentifier == cs.modelIdentifier
     assert cs.modelIdentifier == "TwoAxleRailVehicle"
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canInterpolateInputs
@@ -278,7 +278,8 @@ def _reference_dependencies():
 
 def test_model_structure_lists_real_output_dependencies(fmu_file):
     """Every output is in ModelStructure/Outputs with exactly the inputs it
-    depends on directly (states: none; creepages: their own wheelset's track)."""
+    depends on directly (creepages: their own wheelset's track), and the
+    continuous states of Model Exchange it reads (a body's motion: its own)."""
     listed = {u.variable.name: u for u in fmu_file.md.outputs}
     assert set(listed) == set(rm.OUTPUT_NAMES)
     ref = _reference_dependencies()
@@ -290,8 +291,12 @@ def test_model_structure_lists_real_output_dependencies(fmu_file):
         others = {x.name for x in d if x.causality != "input"}
         if got != ref[n]:
             wrong.append(f"{n}: listed {sorted(got)}, real {sorted(ref[n])}")
-        assert not others - set(CALCULATED) - set(PARAMETERS), (n, others)
+        states = {x.name for x in d if x.name.startswith("state.")}
+        assert not others - states, (n, others)
     assert not wrong, "\n".join(wrong)
+    own = {"wheelset1.y": {"state.y1"}, "carbody.yawRate": {"state.dpsiv"}, "carbody.ayRms": {"state.ayIntegral"}}
+    for n, expected in own.items():
+        assert {x.name for x in listed[n].dependencies} == expected, n
 
 
 # ------------------------------------------------ calculated parameters

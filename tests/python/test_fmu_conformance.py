@@ -129,12 +129,13 @@ def test_archive_and_documentation(any_fmu):
 
 def test_every_output_lists_its_dependencies(any_fmu):
     """ModelStructure lists every output with an explicit dependencies
-    attribute that names inputs only."""
+    attribute that names inputs only, and continuous states (Model Exchange)."""
     listed = {u.variable.name: u for u in any_fmu.md.outputs}
     assert set(listed) == set(outputs(any_fmu))
+    states = {d.variable.derivative.name for d in any_fmu.md.derivatives}
     for n, u in listed.items():
         assert u.dependencies is not None, n
-        assert all(d.causality == "input" for d in u.dependencies), n
+        assert all(d.causality == "input" or d.name in states for d in u.dependencies), n
 
 
 # ------------------------------------------------------------ refused values

@@ -383,11 +383,11 @@ def _raw_instantiate(fmu_file, kind=1, uri=None, name="railsim-raw", guid=None):
     return f, comp
 
 
-def test_instantiate_as_model_exchange_returns_null(fmu_file):
-    """The FMU is Co-Simulation only: a Model Exchange instance is NULL."""
-    f, comp = _raw_instantiate(fmu_file, kind=0, name="railsim-me")
+def test_instantiate_as_an_unknown_fmu_type_returns_null(fmu_file):
+    """Co-Simulation (1) and Model Exchange (0) are the FMU's types: any other is NULL, with the reason."""
+    f, comp = _raw_instantiate(fmu_file, kind=7, name="railsim-kind")
     assert not comp
-    assert fh.LOGS.get("railsim-me"), "no reason logged"
+    assert any("fmuType = 7" in m for (_, _, m) in fh.LOGS.get("railsim-kind")), "no reason logged"
     f.freeLibrary()
 
 

@@ -119,7 +119,7 @@ fn refused_instantiations(api: Api) {
         InstantiateArgs { name: Some(CString::default()), ..good.clone() },
         InstantiateArgs { guid: Some(c"{00000000-0000-0000-0000-000000000000}".to_owned()), ..good.clone() },
         InstantiateArgs { guid: None, ..good.clone() },
-        InstantiateArgs { fmu_type: fmi2Type_fmi2ModelExchange, ..good.clone() },
+        InstantiateArgs { fmu_type: 7, ..good.clone() },
     ];
     for args in cases {
         assert!(Instance::new(api, &args).is_err(), "fmi2Instantiate accepted {args:?}");

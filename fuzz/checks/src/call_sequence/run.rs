@@ -307,7 +307,7 @@ impl Run {
         };
         let valid_name = name.as_ref().and_then(|n| n.to_str().ok()).is_some_and(|n| !n.is_empty());
         let valid = valid_name
-            && fmu_type == fmi2Type_fmi2CoSimulation
+            && (fmu_type == fmi2Type_fmi2CoSimulation || fmu_type == fmi2Type_fmi2ModelExchange)
             && guid_arg.as_ref().is_some_and(|g| g.to_bytes() == guid.as_bytes())
             && logger != LoggerKind::Null
             && !a.null_functions;
@@ -324,6 +324,9 @@ impl Run {
         }
         let args = InstantiateArgs { name, fmu_type, guid: guid_arg, resource_location, logger, logging_on: a.logging_on };
         match Instance::new(self.api, &args) {
+            // The shadow state machine is Co-Simulation's: a Model Exchange
+            // instance (tests/python/test_fmu_model_exchange.py) is only made and freed.
+            Ok(_) if fmu_type == fmi2Type_fmi2ModelExchange => assert!(valid, "fmi2Instantiate accepted invalid arguments {args:?}"),
             Ok(inst) => {
                 assert!(valid, "fmi2Instantiate accepted invalid arguments {args:?}");
                 self.slots[usize::from(slot)] = Some(Live::fresh(inst, logger == LoggerKind::Recording));

@@ -99,7 +99,7 @@ pub fn settable(vr: u32, ty: Type, value: f64, s: St) -> bool {
     match v.causality {
         Causality::Input => value.is_finite() && matches!(s, St::Instantiated | St::Initialization | St::StepComplete),
         Causality::Parameter => matches!(s, St::Instantiated | St::Initialization) && v.range().is_none_or(|r| declared(r, value)),
-        Causality::Output | Causality::CalculatedParameter => false,
+        Causality::Output | Causality::CalculatedParameter | Causality::Local => false,
     }
 }
 
