@@ -66,8 +66,11 @@ fn time_domain_run_on_a_synthesised_record_has_the_spectral_j5() {
     assert!((spectral / time_domain - 1.0).abs() < 5e-3, "spectral {spectral} vs time domain {time_domain}");
 }
 
-/// The stand-ins are calibrated (by their own module, independently) so that
-/// the default vehicle has the paper's J5: 0.13 and 0.11 m/s².
+/// Not an independent check of the model against the paper: the stand-ins'
+/// levels were fitted so that the default vehicle has the paper's J5 (0.13
+/// and 0.11 m/s²). What this checks is that the fit still holds, i.e. that
+/// neither the stand-in spectra nor the model's spectral J5 has drifted
+/// since the levels were fitted (a changed model would need refitted levels).
 #[test]
 fn stand_in_levels_give_the_paper_default_j5() {
     for name in ["track110", "track160"] {
