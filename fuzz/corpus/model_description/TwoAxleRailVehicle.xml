@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TwoAxleRailVehicle" guid="{d2e4e2e8-cca9-30f8-b3f0-3fa089092605}" description="Two-axle, six-degree-of-freedom lateral railway vehicle with inerter-based primary suspensions (Ly1-Ly6, Lx1/Lx2 Hall-Bush), linear Kalker creep, wear number T-gamma and running RMS carbody acceleration" version="0.1.0" generationTool="model-description 0.1.0" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="TwoAxleRailVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="TwoAxleRailVehicle" guid="{8474b771-5cf4-9391-e6fa-2ae4a52d2704}" description="Two-axle, six-degree-of-freedom lateral railway vehicle with inerter-based primary suspensions (Ly1-Ly6, Lx1/Lx2 Hall-Bush), linear Kalker creep, wear number T-gamma and running RMS carbody acceleration" version="0.1.0" generationTool="fmi2-export 0.1.0" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="TwoAxleRailVehicle" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="TwoAxleRailVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -23,6 +24,9 @@
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
     </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
+    </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
     </Unit>
@@ -42,18 +46,27 @@
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
     </Unit>
+    <Unit name="m2/s3">
+      <BaseUnit m="2" s="-3"/>
+    </Unit>
+    <Unit name="m2/s4">
+      <BaseUnit m="2" s="-4"/>
+    </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusWarning" description="Warnings: unstable vehicle, suspicious values"/>
+    <Category name="logStatusWarning" description="Warnings: suspicious values, unstable models"/>
     <Category name="logStatusError" description="Errors: refused calls, bad values, illegal call sequences"/>
     <Category name="logCalls" description="Every FMI function call with its arguments"/>
   </LogCategories>
@@ -93,7 +106,7 @@
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="V" valueReference="8" description="Vehicle forward speed" causality="parameter" variability="fixed" initial="exact">
-      <Real start="31.0" unit="m/s" displayUnit="km/h" min="0.0"/>
+      <Real start="31.0" unit="m/s" displayUnit="km/h" min="0.1"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="Ky" valueReference="9" description="Static lateral stiffness per axlebox" causality="parameter" variability="fixed" initial="exact">
@@ -104,12 +117,12 @@
       <Real start="15100.0" unit="N.s/m" min="0.0"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="ksy" valueReference="11" description="Lateral series spring per axlebox (Ly3-Ly6; inf = rigid)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="INF" unit="N/m" min="0.0"/>
+    <ScalarVariable name="ksy" valueReference="11" description="Lateral series spring per axlebox (Ly3-Ly6; 1e30 = rigid)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e30" unit="N/m" min="0.0" max="1e30"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="bsy" valueReference="12" description="Lateral series inerter per axlebox (Ly5, Ly6; inf = rigid)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="INF" unit="kg" min="0.0"/>
+    <ScalarVariable name="bsy" valueReference="12" description="Lateral series inerter per axlebox (Ly5, Ly6; 1e30 = rigid)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e30" unit="kg" min="0.0" max="1e30"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="bsyp" valueReference="13" description="Lateral parallel inerter per axlebox (Ly2, Ly4, Ly6)" causality="parameter" variability="fixed" initial="exact">
@@ -124,40 +137,40 @@
       <Real start="4000.0" unit="N.s/m" min="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="ksx" valueReference="16" description="Hall-Bush dynamic stiffness per axlebox (Lx2; inf = rigid)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="INF" unit="N/m" min="0.0"/>
+    <ScalarVariable name="ksx" valueReference="16" description="Hall-Bush dynamic stiffness per axlebox (Lx2; 1e30 = rigid)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e30" unit="N/m" min="0.0" max="1e30"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="mw" valueReference="17" description="Wheelset mass" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1250.0" unit="kg" min="0.0"/>
+      <Real start="1250.0" unit="kg" min="1.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="Iw" valueReference="18" description="Wheelset yaw inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real start="700.0" unit="kg.m2" min="0.0"/>
+      <Real start="700.0" unit="kg.m2" min="1.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="mv" valueReference="19" description="Carbody mass" causality="parameter" variability="fixed" initial="exact">
-      <Real start="30000.0" unit="kg" min="0.0"/>
+      <Real start="30000.0" unit="kg" min="1.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="Iv" valueReference="20" description="Carbody yaw inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real start="558000.0" unit="kg.m2" min="0.0"/>
+      <Real start="558000.0" unit="kg.m2" min="1.0"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="lx" valueReference="21" description="Semi-lateral spacing of the longitudinal suspension connections" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0" unit="m" min="0.0"/>
+      <Real start="1.0" unit="m" min="0.001"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="lwx" valueReference="22" description="Half the wheelset spacing" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.5" unit="m" min="0.0"/>
+      <Real start="4.5" unit="m" min="0.001"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="lwy" valueReference="23" description="Half the gauge" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.7" unit="m" min="0.0"/>
+      <Real start="0.7" unit="m" min="0.001"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="r0" valueReference="24" description="Nominal wheel rolling radius" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.45" unit="m" min="0.0"/>
+      <Real start="0.45" unit="m" min="0.001"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="lambda" valueReference="25" description="Wheel conicity" causality="parameter" variability="fixed" initial="exact">
@@ -169,11 +182,11 @@
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="N" valueReference="27" description="Nominal normal force per contact patch" causality="parameter" variability="fixed" initial="exact">
-      <Real start="79710.0" unit="N" min="0.0"/>
+      <Real start="79710.0" unit="N" min="1.0"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="E" valueReference="28" description="Young's modulus of steel" causality="parameter" variability="fixed" initial="exact">
-      <Real start="200000000000.0" unit="Pa" min="0.0"/>
+      <Real start="200000000000.0" unit="Pa" min="1000000.0"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="nu" valueReference="29" description="Poisson's ratio of steel" causality="parameter" variability="fixed" initial="exact">
@@ -232,7 +245,7 @@
       <Real unit="1/s"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="criticalSpeed" valueReference="43" description="Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; INF if none; 0.5 if unstable throughout" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="criticalSpeed" valueReference="43" description="Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; 150 if none (stable up to at least 150 m/s); 0.5 if unstable throughout" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 45 -->
@@ -441,7 +454,7 @@
     </ScalarVariable>
     <!-- index 96 -->
     <ScalarVariable name="carbodyHalfLength" valueReference="95" description="Half the carbody length Lc: carbody.front.* and carbody.rear.* act and are measured at x = +Lc and x = -Lc" causality="parameter" variability="fixed" initial="exact">
-      <Real start="7.0" unit="m" min="0.0"/>
+      <Real start="7.0" unit="m" min="0.001"/>
     </ScalarVariable>
     <!-- index 97 -->
     <ScalarVariable name="suspension1.deflection" valueReference="96" description="Lateral suspension deflection at wheelset 1, carbody relative to wheelset: yv + lwx psiv - y1" causality="output" variability="continuous">
@@ -475,61 +488,234 @@
     <ScalarVariable name="carbody.rear.vy" valueReference="103" description="Lateral velocity of the carbody's rear end, d(yv)/dt - carbodyHalfLength d(psiv)/dt" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="state.y1" valueReference="104" description="Continuous state (Model Exchange): front wheelset lateral displacement" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="m"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="der(state.y1)" valueReference="105" description="Time derivative of state.y1" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="105" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="state.psi1" valueReference="106" description="Continuous state (Model Exchange): front wheelset yaw angle" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="rad"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="der(state.psi1)" valueReference="107" description="Time derivative of state.psi1" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="107" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="state.y2" valueReference="108" description="Continuous state (Model Exchange): rear wheelset lateral displacement" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="m"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="der(state.y2)" valueReference="109" description="Time derivative of state.y2" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="109" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="state.psi2" valueReference="110" description="Continuous state (Model Exchange): rear wheelset yaw angle" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="rad"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="der(state.psi2)" valueReference="111" description="Time derivative of state.psi2" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="111" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="state.yv" valueReference="112" description="Continuous state (Model Exchange): carbody lateral displacement" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="m"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="der(state.yv)" valueReference="113" description="Time derivative of state.yv" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="113" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="state.psiv" valueReference="114" description="Continuous state (Model Exchange): carbody yaw angle" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="rad"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="der(state.psiv)" valueReference="115" description="Time derivative of state.psiv" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="115" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="state.dy1" valueReference="116" description="Continuous state (Model Exchange): front wheelset lateral velocity" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="der(state.dy1)" valueReference="117" description="Time derivative of state.dy1" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="117" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="state.dpsi1" valueReference="118" description="Continuous state (Model Exchange): front wheelset yaw rate" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="der(state.dpsi1)" valueReference="119" description="Time derivative of state.dpsi1" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="119" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="state.dy2" valueReference="120" description="Continuous state (Model Exchange): rear wheelset lateral velocity" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="der(state.dy2)" valueReference="121" description="Time derivative of state.dy2" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="121" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="state.dpsi2" valueReference="122" description="Continuous state (Model Exchange): rear wheelset yaw rate" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="der(state.dpsi2)" valueReference="123" description="Time derivative of state.dpsi2" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="123" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="state.dyv" valueReference="124" description="Continuous state (Model Exchange): carbody lateral velocity" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="der(state.dyv)" valueReference="125" description="Time derivative of state.dyv" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="125" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="state.dpsiv" valueReference="126" description="Continuous state (Model Exchange): carbody yaw rate" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="der(state.dpsiv)" valueReference="127" description="Time derivative of state.dpsiv" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="127" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="state.lateral1.F" valueReference="128" description="Continuous state (Model Exchange): series-branch force of the front lateral struts (Ly3-Ly6 with ksy below rigid; else 0)" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="100.0" unit="N"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="der(state.lateral1.F)" valueReference="129" description="Time derivative of state.lateral1.F" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="129" unit="N/s"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="state.lateral1.w" valueReference="130" description="Continuous state (Model Exchange): series-inerter velocity of the front lateral struts (Ly5, Ly6 with bsy below rigid; else 0)" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="der(state.lateral1.w)" valueReference="131" description="Time derivative of state.lateral1.w" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="131" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="state.lateral2.F" valueReference="132" description="Continuous state (Model Exchange): series-branch force of the rear lateral struts (Ly3-Ly6 with ksy below rigid; else 0)" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="100.0" unit="N"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="der(state.lateral2.F)" valueReference="133" description="Time derivative of state.lateral2.F" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="133" unit="N/s"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="state.lateral2.w" valueReference="134" description="Continuous state (Model Exchange): series-inerter velocity of the rear lateral struts (Ly5, Ly6 with bsy below rigid; else 0)" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.01" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="der(state.lateral2.w)" valueReference="135" description="Time derivative of state.lateral2.w" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="135" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="state.yaw1.F" valueReference="136" description="Continuous state (Model Exchange): series-branch force of the front longitudinal struts (Lx2 with ksx below rigid; else 0)" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="100.0" unit="N"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="der(state.yaw1.F)" valueReference="137" description="Time derivative of state.yaw1.F" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="137" unit="N/s"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="state.yaw2.F" valueReference="138" description="Continuous state (Model Exchange): series-branch force of the rear longitudinal struts (Lx2 with ksx below rigid; else 0)" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="100.0" unit="N"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="der(state.yaw2.F)" valueReference="139" description="Time derivative of state.yaw2.F" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="139" unit="N/s"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="state.ayIntegral" valueReference="140" description="Continuous state (Model Exchange): integral of the squared carbody lateral acceleration since the start (carbody.ayRms = sqrt(ayIntegral / t))" causality="local" variability="continuous" initial="calculated">
+      <Real nominal="0.001" unit="m2/s3"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="der(state.ayIntegral)" valueReference="141" description="Time derivative of state.ayIntegral" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="141" unit="m2/s4"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="45" dependencies=""/>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
-      <Unknown index="48" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
-      <Unknown index="52" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 88 89 92 93 94"/>
-      <Unknown index="58" dependencies=""/>
-      <Unknown index="59" dependencies="1 2"/>
-      <Unknown index="60" dependencies=""/>
-      <Unknown index="61" dependencies="1"/>
-      <Unknown index="62" dependencies="1 2"/>
-      <Unknown index="63" dependencies="1"/>
-      <Unknown index="64" dependencies="1 2"/>
-      <Unknown index="65" dependencies="1 2"/>
-      <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies="1"/>
-      <Unknown index="68" dependencies="1 2"/>
-      <Unknown index="69" dependencies="1"/>
-      <Unknown index="70" dependencies="1 2"/>
-      <Unknown index="71" dependencies="4 5"/>
-      <Unknown index="72" dependencies=""/>
-      <Unknown index="73" dependencies="4"/>
-      <Unknown index="74" dependencies="4 5"/>
-      <Unknown index="75" dependencies="4"/>
-      <Unknown index="76" dependencies="4 5"/>
-      <Unknown index="77" dependencies="4 5"/>
-      <Unknown index="78" dependencies=""/>
-      <Unknown index="79" dependencies="4"/>
-      <Unknown index="80" dependencies="4 5"/>
-      <Unknown index="81" dependencies="4"/>
-      <Unknown index="82" dependencies="4 5"/>
-      <Unknown index="83" dependencies="1 2 4 5"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 94 95"/>
-      <Unknown index="85" dependencies="2"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 94 95"/>
-      <Unknown index="87" dependencies="5"/>
-      <Unknown index="97" dependencies=""/>
-      <Unknown index="98" dependencies=""/>
-      <Unknown index="99" dependencies=""/>
-      <Unknown index="100" dependencies=""/>
-      <Unknown index="101" dependencies=""/>
-      <Unknown index="102" dependencies=""/>
-      <Unknown index="103" dependencies=""/>
-      <Unknown index="104" dependencies=""/>
+      <Unknown index="45" dependencies="105"/>
+      <Unknown index="46" dependencies="107"/>
+      <Unknown index="47" dependencies="117"/>
+      <Unknown index="48" dependencies="119"/>
+      <Unknown index="49" dependencies="109"/>
+      <Unknown index="50" dependencies="111"/>
+      <Unknown index="51" dependencies="121"/>
+      <Unknown index="52" dependencies="123"/>
+      <Unknown index="53" dependencies="113"/>
+      <Unknown index="54" dependencies="115"/>
+      <Unknown index="55" dependencies="125"/>
+      <Unknown index="56" dependencies="127"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 88 89 92 93 94 105 107 109 111 113 115 117 121 125 129 133"/>
+      <Unknown index="58" dependencies="141"/>
+      <Unknown index="59" dependencies="1 2 105 119"/>
+      <Unknown index="60" dependencies="107 117"/>
+      <Unknown index="61" dependencies="1 105"/>
+      <Unknown index="62" dependencies="1 2 105 119"/>
+      <Unknown index="63" dependencies="1 105 107 117"/>
+      <Unknown index="64" dependencies="1 2 105 107 117 119"/>
+      <Unknown index="65" dependencies="1 2 105 119"/>
+      <Unknown index="66" dependencies="107 117"/>
+      <Unknown index="67" dependencies="1 105"/>
+      <Unknown index="68" dependencies="1 2 105 119"/>
+      <Unknown index="69" dependencies="1 105 107 117"/>
+      <Unknown index="70" dependencies="1 2 105 107 117 119"/>
+      <Unknown index="71" dependencies="4 5 109 123"/>
+      <Unknown index="72" dependencies="111 121"/>
+      <Unknown index="73" dependencies="4 109"/>
+      <Unknown index="74" dependencies="4 5 109 123"/>
+      <Unknown index="75" dependencies="4 109 111 121"/>
+      <Unknown index="76" dependencies="4 5 109 111 121 123"/>
+      <Unknown index="77" dependencies="4 5 109 123"/>
+      <Unknown index="78" dependencies="111 121"/>
+      <Unknown index="79" dependencies="4 109"/>
+      <Unknown index="80" dependencies="4 5 109 123"/>
+      <Unknown index="81" dependencies="4 109 111 121"/>
+      <Unknown index="82" dependencies="4 5 109 111 121 123"/>
+      <Unknown index="83" dependencies="1 2 4 5 105 107 109 111 117 119 121 123"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 94 95 105 107 109 111 113 115 117 121 125 127 129 133 137 139"/>
+      <Unknown index="85" dependencies="2 107 115 119 127 137"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 94 95 105 107 109 111 113 115 117 121 125 127 129 133 137 139"/>
+      <Unknown index="87" dependencies="5 111 115 123 127 139"/>
+      <Unknown index="97" dependencies="105 113 115"/>
+      <Unknown index="98" dependencies="117 125 127"/>
+      <Unknown index="99" dependencies="109 113 115"/>
+      <Unknown index="100" dependencies="121 125 127"/>
+      <Unknown index="101" dependencies="113 115"/>
+      <Unknown index="102" dependencies="125 127"/>
+      <Unknown index="103" dependencies="113 115"/>
+      <Unknown index="104" dependencies="125 127"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="106" dependencies="117"/>
+      <Unknown index="108" dependencies="119"/>
+      <Unknown index="110" dependencies="121"/>
+      <Unknown index="112" dependencies="123"/>
+      <Unknown index="114" dependencies="125"/>
+      <Unknown index="116" dependencies="127"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 94 95 105 107 109 111 113 115 117 121 125 127 129 133 137 139"/>
+      <Unknown index="120" dependencies="1 2 90 105 107 115 119 127 137"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 94 95 105 107 109 111 113 115 117 121 125 127 129 133 137 139"/>
+      <Unknown index="124" dependencies="4 5 91 109 111 115 123 127 139"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 88 89 92 93 94 105 107 109 111 113 115 117 121 125 129 133"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 88 89 90 91 92 93 95 105 107 109 111 113 115 117 119 121 123 127 129 133 137 139"/>
+      <Unknown index="130" dependencies="117 125 127 129 131"/>
+      <Unknown index="132" dependencies="129"/>
+      <Unknown index="134" dependencies="121 125 127 133 135"/>
+      <Unknown index="136" dependencies="133"/>
+      <Unknown index="138" dependencies="119 127 137"/>
+      <Unknown index="140" dependencies="123 127 139"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 88 89 92 93 94 105 107 109 111 113 115 117 121 125 129 133"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="38"/>
       <Unknown index="39"/>
@@ -589,6 +775,44 @@
       <Unknown index="102"/>
       <Unknown index="103"/>
       <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

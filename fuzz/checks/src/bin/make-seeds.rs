@@ -127,7 +127,7 @@ fn call_sequence(dir: &Path) {
             vec![
                 Op::SetInteger { slot: a, values: vec![(known("lateralLayout"), 6), (known("longitudinalLayout"), 2)], arrays: normal() },
                 Op::SetBoolean { slot: a, values: vec![(known("delayRearInputs"), 1)], arrays: normal() },
-                Op::SetReal { slot: a, values: vec![(known("V"), r(35.0)), (known("ksy"), r(f64::INFINITY)), (known("csy"), r(0.0))], arrays: normal() },
+                Op::SetReal { slot: a, values: vec![(known("V"), r(35.0)), (known("ksy"), r(railvehicle::RIGID)), (known("csy"), r(0.0))], arrays: normal() },
                 Op::Initialize { slot: a, start: r(1.0) },
                 Op::SetRealInputDerivatives { slot: a, values: vec![(known("track1.y"), 1, r(0.01))], arrays: normal() },
                 Op::DoStep { slot: a, current: exact, h: h(0.2), no_set_prior: false },

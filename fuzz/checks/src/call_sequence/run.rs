@@ -47,11 +47,32 @@ struct Live {
     recording: bool,
     /// The values after the last call, while readable (nothing else changes them).
     last: Option<Observed>,
+    /// The inputs as the master set them (table order), and the slopes for
+    /// the next step; `None` once an FMU state was restored (not tracked).
+    inputs: Option<Inputs>,
+}
+
+/// The oracle's own record of the inputs: a step moves them to `u + h·s`
+/// and clears the slopes, which apply to that step only.
+#[derive(Debug, Clone)]
+struct Inputs {
+    values: Vec<f64>,
+    slopes: Option<Vec<f64>>,
+}
+
+impl Inputs {
+    fn start() -> Inputs {
+        Inputs { values: vec![0.0; crate::table::table().inputs.len()], slopes: None }
+    }
+
+    fn index(vr: u32) -> Option<usize> {
+        crate::table::table().inputs.iter().position(|&v| v == vr)
+    }
 }
 
 impl Live {
     fn fresh(inst: Instance, recording: bool) -> Live {
-        Live { inst, st: St::Instantiated, states: Default::default(), error_log: true, recording, last: None }
+        Live { inst, st: St::Instantiated, states: Default::default(), error_log: true, recording, last: None, inputs: Some(Inputs::start()) }
     }
 }
 
@@ -208,10 +229,15 @@ impl Run {
                 });
             }
             Op::Reset { slot } => {
-                self.call(*slot, F::Reset, "fmi2Reset", Expect::Ok, Some(St::Instantiated), |i| {
+                let o = self.call(*slot, F::Reset, "fmi2Reset", Expect::Ok, Some(St::Instantiated), |i| {
                     // SAFETY: a live instance.
                     unsafe { (i.api.reset)(i.c) }
                 });
+                if o.is_some_and(|o| o.status == OK) {
+                    if let Some(live) = self.live(*slot) {
+                        live.inputs = Some(Inputs::start());
+                    }
+                }
             }
             Op::GetReal { slot, vrs, arrays } => self.get(*slot, Type::Real, vrs, *arrays),
             Op::GetInteger { slot, vrs, arrays } => self.get(*slot, Type::Integer, vrs, *arrays),
@@ -499,6 +525,15 @@ impl Run {
             if valid && F::Set.allowed_in(st) && o.status == ERROR {
                 assert_reason(&o, name, &["give no usable model", "beyond what the model can represent"]);
             }
+            if o.status != ERROR && ty == Type::Real {
+                if let Some(record) = self.live(slot).and_then(|l| l.inputs.as_mut()) {
+                    for &(vr, v) in values {
+                        if let Some(k) = Inputs::index(vr) {
+                            record.values[k] = v;
+                        }
+                    }
+                }
+            }
         }
     }
 
@@ -512,10 +547,20 @@ impl Run {
         let valid = n == 0 || (kind == ArrayKind::Normal && vrs.iter().zip(&orders).zip(&slopes).all(|((&vr, &o), &s)| is_input(vr) && o == 1 && s.is_finite()));
         let vr_ptr = if kind == ArrayKind::NullVr || n == 0 { ptr::null() } else { vrs.as_ptr() };
         let value_ptr = if kind == ArrayKind::NullValues || n == 0 { ptr::null() } else { slopes.as_ptr() };
-        self.call(slot, F::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", Expect::ok_if(valid), None, |i| {
+        let o = self.call(slot, F::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", Expect::ok_if(valid), None, |i| {
             // SAFETY: each non-NULL array holds n elements.
             unsafe { (i.api.set_real_input_derivatives)(i.c, vr_ptr, n, if n == 0 { ptr::null() } else { orders.as_ptr() }, value_ptr) }
         });
+        if o.is_some_and(|o| o.status == OK) {
+            if let Some(record) = self.live(slot).and_then(|l| l.inputs.as_mut()) {
+                let next = record.slopes.get_or_insert_with(|| vec![0.0; record.values.len()]);
+                for (&vr, &s) in vrs.iter().zip(&slopes) {
+                    if let Some(k) = Inputs::index(vr) {
+                        next[k] = s;
+                    }
+                }
+            }
+        }
     }
 
     /// `fmi2DoStep`, with the end time checked on success.
@@ -534,6 +579,15 @@ impl Run {
             let end = live.inst.last_successful_time().expect("fmi2GetRealStatus after a step");
             assert_eq!(end.to_bits(), (t + h).to_bits(), "after fmi2DoStep({t}, {h}) the FMU's time is {end}, not {}", t + h);
             assert!(end.is_finite(), "fmi2DoStep({t}, {h}) returned fmi2OK with the FMU's time at {end}");
+            // The inputs end the step at u + h·s; the slopes were for this step only.
+            if let Some(record) = live.inputs.as_mut() {
+                if let Some(s) = record.slopes.take() {
+                    record.values.iter_mut().zip(&s).for_each(|(u, s)| *u += h * s);
+                }
+                let now = live.inst.get_real(&crate::table::table().inputs).expect("inputs readable after a step");
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&now), bits(&record.values), "after fmi2DoStep({t}, {h}) the inputs are {now:?}, not their end values {:?}", record.values);
+            }
         }
         Some(o.status)
     }
@@ -586,6 +640,8 @@ impl Run {
 
     fn set_fmu_state(&mut self, slot: Slot, k: StateSlot, null_state: bool) {
         let Some(live) = self.live(slot) else { return };
+        // A restored state brings its own inputs and slopes: no longer tracked.
+        live.inputs = None;
         let saved = &live.states[usize::from(k)];
         let p = if null_state { ptr::null_mut() } else { saved.ptr };
         let capture = if p.is_null() { None } else { saved.capture.clone() };
