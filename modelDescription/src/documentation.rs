@@ -4,7 +4,7 @@
 const BODY: &str = r#"
 <h2>The model</h2>
 <p>The two-axle, six-degree-of-freedom lateral vehicle of the paper "Using an
-Inerter-Based Suspension to Improve Both Passenger Comfort and Track Wear in Railway Vehicles", as resolved in the project's <code>MODEL.md</code>. Coordinates
+Inerter-Based Suspension to Improve Both Passenger Comfort and Track Wear in Railway Vehicles", as resolved in the project's model specification (with the source, not in this FMU). Coordinates
 <code>q = [y1, &psi;1, y2, &psi;2, yv, &psi;v]</code>: lateral displacement and yaw of wheelset 1 (front),
 wheelset 2 (rear) and the carbody. Each wheelset has two axleboxes, each with a lateral network
 (<code>lateralLayout</code> Ly1&ndash;Ly6) and a longitudinal network on the yaw deflection
@@ -77,7 +77,7 @@ suspension forces) depend on them directly, as ModelStructure lists. <code>wheel
 network's force only, without the actuator's.</p>
 
 <h2>Numerics</h2>
-<p>The model is linear: <code>dx/dt = A x + B u</code> with 12 to 18 states. Each <code>fmi2DoStep</code> advances it
+<p>The model is linear: <code>dx/dt = A x + B u</code> with 12 to 18 states (by layout). Each <code>fmi2DoStep</code> advances it
 <b>exactly</b> with the matrix exponential: inputs held over the step (zero-order hold), or linear when the master
 gives first derivatives with <code>fmi2SetRealInputDerivatives</code> (first-order hold; the derivatives apply to the next
 step only). Results do not depend on how an interval is split into steps. <code>carbody.ayRms</code> integrates
@@ -87,9 +87,35 @@ A step whose states or outputs would leave the finite numbers (an unstable vehic
 <code>fmi2Error</code> and changes nothing, and so is a step of more than 2<sup>100</sup> times the vehicle's fastest
 time scale (the default vehicle: longer than about 1.5e27 s), which no exact step can span.</p>
 
+<h2>Co-Simulation or Model Exchange</h2>
+<p>The FMU has both interfaces, with the same model identifier. <b>Co-Simulation</b> steps exactly (above), can delay the
+rear inputs itself and is the choice for a master that only exchanges values at communication points. In
+<b>Model Exchange</b> the master's solver integrates <code>dx/dt = A x + B u</code>, event-free (no event indicators, no time
+events), which Simulink's FMU Import block, Dymola and OpenModelica prefer when the vehicle is part of a larger continuous
+system. Its 19 continuous states <code>state.*</code> are the full set of every layout: <code>y1 psi1 y2 psi2 yv psiv</code>,
+their rates <code>dy1 &hellip; dpsiv</code>, the series-branch states <code>lateral1.F lateral1.w lateral2.F lateral2.w yaw1.F yaw2.F</code>
+and <code>ayIntegral</code> (the integral of <code>carbody.ay<sup>2</sup></code>; <code>carbody.ayRms = sqrt(ayIntegral / t)</code>). A branch
+state the layout does not have (the default vehicle has none) stays 0 with derivative 0; what a solver sets there is ignored.
+The states start at rest at <code>fmi2ExitInitializationMode</code>.
+In Model Exchange the rear wheelset's delay is the master's: <code>delayRearInputs = true</code> is refused; connect
+<code>track2.*</code> to <code>track1.*</code> delayed by <code>Td = 2 lwx / V</code> (0.2903 s at the default 31 m/s and
+<code>lwx</code> = 4.5 m).</p>
+<p>Directional derivatives (<code>fmi2GetDirectionalDerivative</code>) are exact, from the model's matrices: of the state
+derivatives and the outputs with respect to the states and inputs (Model Exchange), and of the outputs with respect to the
+inputs (Co-Simulation). The wear numbers are quadratic, so theirs depend on the point; that of <code>carbody.ayRms</code>
+with respect to <code>state.ayIntegral</code> is read as 0 while the integral is 0.</p>
+<p><b>fmpy</b>: <code>simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-8, input=signal)</code>
+with <code>signal</code> holding <code>track1.*</code> and the delayed <code>track2.*</code> columns. fmpy applies the inputs at its
+output points only (held in between): give the signal at those points, or as steps (each time twice) so that CVode
+restarts at each; for exact results with ramps use Co-Simulation with input derivatives.
+<b>Simulink</b> (FMU Import block): Co-Simulation with <code>delayRearInputs = true</code> needs only <code>track1.*</code>;
+for Model Exchange feed <code>track2.*</code> through a Transport Delay block of <code>Td</code> from the <code>track1.*</code> signals.</p>
+<p>Stability: the default vehicle is stable up to its critical speed, 51.07 m/s (<code>criticalSpeed</code>); a vehicle stable
+throughout the search reads 150 m/s, the search's ceiling.</p>
+
 <h2>Known deviations from the paper</h2>
 <ul>
-<li>The paper's misprints are resolved as in MODEL.md: the yaw creep damping is negative (A2), the rear strut's body-yaw
+<li>The paper's misprints are resolved as in the project's model specification: the yaw creep damping is negative (A2), the rear strut's body-yaw
 coupling is <code>-2 s L lwx &psi;v</code>, Eq. 6 reads <code>y_w2</code> and <code>mv V<sup>2</sup>/2</code>, the curving moment is
 <code>2 (f11 lwy<sup>2</sup> &plusmn; Kx lwx lx<sup>2</sup>)/R</code>, the contact-angle term is <code>(2 epsilon/lwy)(N - f23/r0)</code> with
 <code>f23</code> from <code>ab<sup>3/2</sup></code>, the track input terms divide by <code>Iw</code> in the yaw rows, and the series inerter of Ly5/Ly6 is <code>bsy</code>.</li>

@@ -367,3 +367,20 @@ def test_model_exchange_instances_in_threads_equal_their_serial_runs(fmu_file):
         th.join()
     for a, b in zip(serial, results):
         assert np.array_equal(a, b)
+
+
+# ------------------------------------------------------------ documentation
+def test_documentation_says_how_to_use_each_interface(fmu_file):
+    """documentation/index.html: both interfaces, fmpy's solver, Simulink's
+    block and Transport Delay, the default vehicle's critical speed (the
+    reference model's), and no file the FMU does not contain."""
+    import re
+    import zipfile
+    z = zipfile.ZipFile(fmu_file.path)
+    html = z.read("documentation/index.html").decode()
+    for needle in ["Co-Simulation and Model Exchange", "CVode", "FMU Import block", "Transport Delay", "delayRearInputs = true</code> is refused"]:
+        assert needle in html, needle
+    assert f"{rm.critical_speed({}):.2f} m/s" in html
+    text = re.sub(r"<[^>]+>", " ", html)
+    mentioned = set(re.findall(r"[\w./-]+\.(?:md|py|rs|json|csv|ssp|ssd|txt|so|fmu)\b", text))
+    assert all(name in z.namelist() or any(n.endswith(name) for n in z.namelist()) for name in mentioned), mentioned
