@@ -1,4 +1,5 @@
-//! `fmi2-export`: one FMI 2.0 Co-Simulation export shell for every FMU of the
+//! `fmi2-export`: one FMI 2.0 export shell (Co-Simulation, optionally Model
+//! Exchange) for every FMU of the
 //! workspace, the way the Reference FMUs pair one generic `fmi2Functions.c`
 //! with each model's `model.c`/`config.h`.
 //!
