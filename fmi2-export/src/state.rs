@@ -120,3 +120,29 @@ impl Function {
         self.allowed() & state.bit() != 0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Function as F, State as S};
+
+    /// The Model Exchange rows of the standard's table (FMI 2.0, 3.2.3) next
+    /// to Co-Simulation's: one mask per function serves both.
+    #[test]
+    fn model_exchange_calls_are_allowed_where_the_standard_allows_them() {
+        let only = |f: F, states: &[S]| {
+            let all = [S::Instantiated, S::InitializationMode, S::StepComplete, S::Terminated, S::Error, S::Fatal, S::EventMode, S::ContinuousTimeMode];
+            all.iter().all(|&s| f.allowed_in(s) == states.contains(&s))
+        };
+        assert!(only(F::SetContinuousStates, &[S::ContinuousTimeMode]));
+        assert!(only(F::CompletedIntegratorStep, &[S::ContinuousTimeMode]));
+        assert!(only(F::NewDiscreteStates, &[S::EventMode]));
+        assert!(only(F::EnterContinuousTimeMode, &[S::EventMode]));
+        assert!(only(F::SetTime, &[S::EventMode, S::ContinuousTimeMode]));
+        assert!(only(F::EnterEventMode, &[S::EventMode, S::ContinuousTimeMode]));
+        assert!(only(F::DoStep, &[S::StepComplete]), "no fmi2DoStep in Model Exchange");
+        assert!(only(F::Terminate, &[S::StepComplete, S::EventMode, S::ContinuousTimeMode]));
+        assert!(F::GetNominals.allowed_in(S::Instantiated) && !F::GetDerivatives.allowed_in(S::Instantiated));
+        assert!(F::SetValue.allowed_in(S::ContinuousTimeMode) && F::GetValue.allowed_in(S::EventMode));
+        assert!((0..8).all(|c| S::from_code(c).is_some_and(|s| s.code() == c)), "every state survives serialisation");
+    }
+}
