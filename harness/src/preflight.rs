@@ -116,6 +116,8 @@ pub fn check_value(var: &ScalarVariable, v: Value) -> Result<(), String> {
         (VariableKind::String { .. }, _) => return Err(format!("'{name}' is a String, which scenarios cannot set")),
     };
     let Value::Number(x) = v else { unreachable!("Booleans returned above") };
+    // +inf (a study's rigid series element) is sent as the declared max (session::fmi_value).
+    let x = if x == f64::INFINITY { hi.unwrap_or(x) } else { x };
     let below = lo.is_some_and(|lo| x < lo);
     let above = hi.is_some_and(|hi| x > hi);
     if below || above {
@@ -125,13 +127,15 @@ pub fn check_value(var: &ScalarVariable, v: Value) -> Result<(), String> {
     Ok(())
 }
 
-/// ` from 1 to 6`, ` ≥ 0 N/m`, ` ≤ 3`, or nothing.
+/// ` from 1 to 6`, ` ≥ 0 N/m`, ` from 0 to 1e30 N/m`, ` ≤ 3`, or nothing.
 fn range_words(lo: Option<f64>, hi: Option<f64>, unit: &str) -> String {
     let u = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+    // Huge bounds (a rigid element's 1e30) in exponent form, not thirty-one digits.
+    let n = |v: f64| if v.abs() >= 1e15 { format!("{v:e}") } else { format!("{v}") };
     match (lo, hi) {
-        (Some(lo), Some(hi)) => format!(" from {lo} to {hi}{u}"),
-        (Some(lo), None) => format!(" ≥ {lo}{u}"),
-        (None, Some(hi)) => format!(" ≤ {hi}{u}"),
+        (Some(lo), Some(hi)) => format!(" from {} to {}{u}", n(lo), n(hi)),
+        (Some(lo), None) => format!(" ≥ {}{u}", n(lo)),
+        (None, Some(hi)) => format!(" ≤ {}{u}", n(hi)),
         (None, None) => String::new(),
     }
 }

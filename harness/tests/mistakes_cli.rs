@@ -42,14 +42,14 @@ fn assert_refused(r: &Output, needle: &str, out: &Path) {
 }
 
 /// Item 1: parameters outside the modelDescription's min/max are bad input,
-/// caught before any instance exists; a value the FMU itself refuses
-/// (mw = 0: min="0" cannot say "positive") is bad input too, and then not even
-/// the scenarios that ran leave a file.
+/// caught before any instance exists; so is mw = 0 (the FMU declares its
+/// smallest accepted mass, 1 kg) in the second of two scenarios, and then
+/// not even the first leaves a file.
 #[test]
 fn out_of_range_parameters_exit_2_once_with_nothing_written() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
-        ("ksy.json", r#"{ "speed": 31, "parameters": { "ksy": -3e5 }, "stop": { "time": 0.01 } }"#, "at parameters.ksy: -300000 N/m is not allowed: the FMU allows 'ksy' ≥ 0 N/m"),
+        ("ksy.json", r#"{ "speed": 31, "parameters": { "ksy": -3e5 }, "stop": { "time": 0.01 } }"#, "at parameters.ksy: -300000 N/m is not allowed: the FMU allows 'ksy' from 0 to 1e30 N/m"),
         ("layout.json", r#"{ "speed": 31, "parameters": { "lateralLayout": 7 }, "stop": { "time": 0.01 } }"#, "at parameters.lateralLayout: 7 is not allowed: the FMU allows 'lateralLayout' from 1 to 6"),
         ("half.json", r#"{ "speed": 31, "parameters": { "lateralLayout": 2.5 }, "stop": { "time": 0.01 } }"#, "'lateralLayout' is an Integer: give a whole number from 1 to 6"),
         ("nu.json", r#"{ "speed": 31, "parameters": { "nu": 0.7 }, "stop": { "time": 0.01 } }"#, "at parameters.nu: 0.7 is not allowed: the FMU allows 'nu' from 0 to 0.5"),
@@ -64,7 +64,7 @@ fn out_of_range_parameters_exit_2_once_with_nothing_written() {
     let refused = write(dir.path(), "mw.json", r#"{ "name": "mw", "speed": 31, "parameters": { "mw": 0 }, "stop": { "time": 0.01 } }"#);
     let out = dir.path().join("nested/out");
     let r = run(&[&good, &refused], &out);
-    assert_refused(&r, "mw = 0 is out of range", &out);
+    assert_refused(&r, "at parameters.mw: 0 kg is not allowed: the FMU allows 'mw' ≥ 1 kg", &out);
     assert!(stderr(&r).contains("at parameters.mw"), "names the parameter: {}", stderr(&r));
     assert!(!dir.path().join("nested").exists(), "the folders railsim created are gone again");
 }
