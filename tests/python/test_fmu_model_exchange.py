@@ -384,3 +384,31 @@ def test_documentation_says_how_to_use_each_interface(fmu_file):
     text = re.sub(r"<[^>]+>", " ", html)
     mentioned = set(re.findall(r"[\w./-]+\.(?:md|py|rs|json|csv|ssp|ssd|txt|so|fmu)\b", text))
     assert all(name in z.namelist() or any(n.endswith(name) for n in z.namelist()) for name in mentioned), mentioned
+
+
+@pytest.mark.parametrize("layout", ["Ly1Lx1", "Ly6Lx2"])
+def test_model_structure_holds_every_nonzero_directional_derivative(fmu_file, layout):
+    """Every state and input an output or a derivative moves with (a non-zero
+    directional derivative at a moving point) is in its ModelStructure list."""
+    md = fmu_file.md
+    names = state_names(fmu_file)
+    knowns = names + [v.name for v in md.modelVariables if v.causality == "input"]
+    listed = {u.variable.name: {d.name for d in u.dependencies} for u in list(md.outputs) + list(md.derivatives)}
+    rng = np.random.default_rng(3)
+    inst = me(fmu_file)
+    try:
+        inst.start(LAYOUTS[layout])
+        assert inst.set_time(0.5) == OK
+        x = rng.normal(size=19) * inst.nominals()[1]
+        x[-1] = 1e-3
+        assert inst.set_states(list(x)) == OK
+        assert inst.set_real(["track1.y", "track1.curvature"], [1e-3, 1e-3]) == OK
+        unknowns = [n for n in listed if n != "carbody.ayRms"]
+        missing = []
+        for k in knowns:
+            st, col = inst.directional(unknowns, [k], [1.0])
+            assert st == OK, inst.errors()
+            missing += [f"{u} on {k}" for u, d in zip(unknowns, col) if d != 0.0 and k not in listed[u]]
+        assert not missing, missing
+    finally:
+        inst.free()
