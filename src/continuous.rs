@@ -68,12 +68,21 @@ pub struct SlotMap {
 }
 
 impl SlotMap {
+    /// From the struts' branches, in the order of the model's states
+    /// (`q`, `q'`, then each strut's `F`, `w`): no names built on the solver's hot path.
     pub fn new(vehicle: &Vehicle) -> SlotMap {
-        let slot_of = vehicle
-            .state_names()
-            .iter()
-            .map(|name| SLOTS.iter().position(|s| s.name == name).expect("every model state has a slot"))
-            .collect();
+        use crate::network::SeriesBranch;
+        let mut slot_of: Vec<usize> = (0..2 * NQ).collect();
+        // The F and w slots of lateral struts 1, 2 and yaw struts 1, 2 (yaw has no w).
+        let slots = [(12, Some(13)), (14, Some(15)), (16, None), (17, None)];
+        for (strut, (f, w)) in vehicle.struts().iter().zip(slots) {
+            match strut.branch {
+                SeriesBranch::SpringDamper { .. } => slot_of.push(f),
+                SeriesBranch::DamperInerter { .. } => slot_of.push(w.expect("a yaw strut has no inerter")),
+                SeriesBranch::SpringDamperInerter { .. } => slot_of.extend([f, w.expect("a yaw strut has no inerter")]),
+                SeriesBranch::Open | SeriesBranch::Damper { .. } => {}
+            }
+        }
         SlotMap { slot_of }
     }
 
@@ -194,6 +203,21 @@ mod tests {
         a.copy_from_slice(&v);
         a[6..].iter_mut().for_each(|p| *p *= 1e6);
         Inputs::from_vector(a)
+    }
+
+    /// Each model state sits in the slot of its name, in every layout.
+    #[test]
+    fn slots_follow_the_state_names() {
+        for ly in crate::params::LateralLayout::ALL {
+            for lx in crate::params::LongitudinalLayout::ALL {
+                for bsy in [5e3, crate::RIGID] {
+                    let p = Parameters::default().with_layouts(ly, lx).with(Param::Ksy, 3e5).and_then(|p| p.with(Param::Bsy, bsy)).and_then(|p| p.with(Param::Ksx, 5e6)).unwrap();
+                    let v = Vehicle::new(&p);
+                    let names: Vec<&str> = SlotMap::new(&v).slot_of.iter().map(|&s| SLOTS[s].name).collect();
+                    assert_eq!(names, v.state_names(), "{ly:?} {lx:?} bsy = {bsy}");
+                }
+            }
+        }
     }
 
     /// The largest model fills every slot; the default vehicle the twelve of `q`, `q̇`.
