@@ -10,10 +10,13 @@
 //! - [`Simulator`]: exact stepping (ZOH or FOH) with the running RMS of the
 //!   carbody lateral acceleration.
 //! - [`stability`], [`curving`]: eigenvalues, critical speed, steady curving.
+//! - [`continuous`]: the vehicle as an ODE on a fixed state vector, with
+//!   exact directional derivatives, for solvers outside (Model Exchange).
 //!
 //! All quantities are SI.
 
 pub(crate) mod balancing;
+pub mod continuous;
 pub mod curving;
 pub mod derived;
 pub mod inputs;
@@ -29,6 +32,6 @@ pub mod vehicle;
 pub use derived::Derived;
 pub use inputs::{Inputs, Ports, Track, INPUT_NAMES, NP, NU, N_INPUTS};
 pub use outputs::{BodyMotion, Outputs, PointMotion, Wheel, Wheelset};
-pub use params::{LateralLayout, LongitudinalLayout, Param, ParamInfo, ParameterError, Parameters, Range};
+pub use params::{finite_encoding, is_rigid, LateralLayout, LongitudinalLayout, Param, ParamInfo, ParameterError, Parameters, Range, RIGID};
 pub use simulator::{Simulator, SimulatorState, StepError};
 pub use vehicle::{AssemblyError, Vehicle};

@@ -10,6 +10,8 @@ pub enum Causality {
     CalculatedParameter,
     Input,
     Output,
+    /// A continuous state or a state derivative (Model Exchange): read, never set.
+    Local,
 }
 
 impl Causality {
@@ -19,6 +21,7 @@ impl Causality {
             Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -44,18 +47,20 @@ impl Type {
 }
 
 /// Values a parameter allows; the shell refuses others before the model sees them.
+///
+/// Every bound is inclusive and declared in the XML, as FMI 2.0 reads `min`
+/// and `max`: what is declared is exactly what is accepted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
-    /// `0 < v < ∞`
-    Positive,
+    /// `lo ≤ v < ∞`: for a quantity that must be positive, `lo` is its
+    /// smallest accepted value (FMI 2.0 has no exclusive bound).
+    AtLeast(f64),
     /// `0 ≤ v < ∞`
     NonNegative,
-    /// `0 ≤ v ≤ +∞`: a series element of a network, `+∞` meaning rigid.
-    NonNegativeOrInfinite,
     /// any finite value
     Finite,
-    /// `lo ≤ v < hi`
-    HalfOpen(f64, f64),
+    /// `lo ≤ v ≤ hi`
+    Closed(f64, f64),
     /// an integer in `lo..=hi`
     Integer(i64, i64),
 }
@@ -63,22 +68,34 @@ pub enum Range {
 impl Range {
     pub fn contains(self, v: f64) -> bool {
         match self {
-            Range::Positive => v > 0.0 && v.is_finite(),
+            Range::AtLeast(lo) => v >= lo && v.is_finite(),
             Range::NonNegative => v >= 0.0 && v.is_finite(),
-            Range::NonNegativeOrInfinite => v >= 0.0,
             Range::Finite => v.is_finite(),
-            Range::HalfOpen(lo, hi) => v >= lo && v < hi,
+            Range::Closed(lo, hi) => v >= lo && v <= hi,
             Range::Integer(lo, hi) => v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64,
+        }
+    }
+
+    /// The declared (inclusive) bounds; `None` for none.
+    pub fn bounds(self) -> (Option<f64>, Option<f64>) {
+        match self {
+            Range::AtLeast(lo) => (Some(lo), None),
+            Range::NonNegative => (Some(0.0), None),
+            Range::Finite => (None, None),
+            Range::Closed(lo, hi) => (Some(lo), Some(hi)),
+            Range::Integer(lo, hi) => (Some(lo as f64), Some(hi as f64)),
         }
     }
 
     /// `min`/`max` attributes of the XML type element.
     pub fn xml_attributes(self) -> String {
         match self {
-            Range::Positive | Range::NonNegative | Range::NonNegativeOrInfinite => " min=\"0.0\"".into(),
-            Range::HalfOpen(lo, hi) => format!(" min=\"{}\" max=\"{}\"", crate::xml::double(lo), crate::xml::double(hi)),
-            Range::Finite => String::new(),
             Range::Integer(lo, hi) => format!(" min=\"{lo}\" max=\"{hi}\""),
+            _ => {
+                let (lo, hi) = self.bounds();
+                let attribute = |name: &str, v: Option<f64>| v.map(|v| format!(" {name}=\"{}\"", crate::xml::double(v))).unwrap_or_default();
+                attribute("min", lo) + &attribute("max", hi)
+            }
         }
     }
 }
@@ -86,11 +103,10 @@ impl Range {
 impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Range::Positive => f.write_str("0 < value < inf"),
+            Range::AtLeast(lo) => write!(f, "{lo:?} <= value < inf"),
             Range::NonNegative => f.write_str("0 <= value < inf"),
-            Range::NonNegativeOrInfinite => f.write_str("0 <= value <= +inf (+inf = rigid)"),
             Range::Finite => f.write_str("any finite value"),
-            Range::HalfOpen(lo, hi) => write!(f, "{lo} <= value < {hi}"),
+            Range::Closed(lo, hi) => write!(f, "{lo:?} <= value <= {hi:?}"),
             Range::Integer(lo, hi) => write!(f, "an integer from {lo} to {hi}"),
         }
     }
@@ -113,6 +129,10 @@ pub struct Variable<B> {
     pub text_start: Option<String>,
     /// Checked by the shell on every set (`None`: the model checks, or anything finite for inputs).
     pub range: Option<Range>,
+    /// A state derivative: the value reference of its state (Model Exchange).
+    pub derivative_of: Option<u32>,
+    /// `nominal` of a continuous state (Model Exchange; solvers scale by it).
+    pub nominal: Option<f64>,
     pub binding: B,
 }
 
@@ -121,7 +141,7 @@ impl<B> Variable<B> {
     pub fn variability(&self) -> &'static str {
         match self.causality {
             Causality::Parameter | Causality::CalculatedParameter => "fixed",
-            Causality::Input | Causality::Output => "continuous",
+            Causality::Input | Causality::Output | Causality::Local => "continuous",
         }
     }
 }
@@ -158,10 +178,21 @@ impl<B> TableBuilder<B> {
         self.push(name, Causality::Output, Type::Real, unit, description, None, None, binding)
     }
 
+    /// A continuous state (local, computed at initialisation) and its
+    /// derivative, named `der(name)`, for Model Exchange.
+    pub fn state(&mut self, name: &str, unit: &'static str, derivative_unit: &'static str, nominal: f64, description: &str, state: B, derivative: B) -> &mut Self {
+        self.push(name, Causality::Local, Type::Real, unit, description, None, None, state);
+        let state_vr = self.0.last().expect("just pushed").value_reference;
+        self.0.last_mut().expect("just pushed").nominal = Some(nominal);
+        self.push(&format!("der({name})"), Causality::Local, Type::Real, derivative_unit, &format!("Time derivative of {name}"), None, None, derivative);
+        self.0.last_mut().expect("just pushed").derivative_of = Some(state_vr);
+        self
+    }
+
     #[allow(clippy::too_many_arguments)]
     pub fn push(&mut self, name: &str, causality: Causality, ty: Type, unit: &'static str, description: &str, start: Option<f64>, range: Option<Range>, binding: B) -> &mut Self {
         let value_reference = self.0.len() as u32;
-        self.0.push(Variable { name: name.to_owned(), value_reference, causality, ty, unit, display_unit: None, description: description.to_owned(), start, text_start: None, range, binding });
+        self.0.push(Variable { name: name.to_owned(), value_reference, causality, ty, unit, display_unit: None, description: description.to_owned(), start, text_start: None, range, derivative_of: None, nominal: None, binding });
         self
     }
 

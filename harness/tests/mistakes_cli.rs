@@ -42,14 +42,14 @@ fn assert_refused(r: &Output, needle: &str, out: &Path) {
 }
 
 /// Item 1: parameters outside the modelDescription's min/max are bad input,
-/// caught before any instance exists; a value the FMU itself refuses
-/// (mw = 0: min="0" cannot say "positive") is bad input too, and then not even
-/// the scenarios that ran leave a file.
+/// caught before any instance exists; so is mw = 0 (the FMU declares its
+/// smallest accepted mass, 1 kg) in the second of two scenarios, and then
+/// not even the first leaves a file.
 #[test]
 fn out_of_range_parameters_exit_2_once_with_nothing_written() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
-        ("ksy.json", r#"{ "speed": 31, "parameters": { "ksy": -3e5 }, "stop": { "time": 0.01 } }"#, "at parameters.ksy: -300000 N/m is not allowed: the FMU allows 'ksy' ≥ 0 N/m"),
+        ("ksy.json", r#"{ "speed": 31, "parameters": { "ksy": -3e5 }, "stop": { "time": 0.01 } }"#, "at parameters.ksy: -300000 N/m is not allowed: the FMU allows 'ksy' from 0 to 1e30 N/m"),
         ("layout.json", r#"{ "speed": 31, "parameters": { "lateralLayout": 7 }, "stop": { "time": 0.01 } }"#, "at parameters.lateralLayout: 7 is not allowed: the FMU allows 'lateralLayout' from 1 to 6"),
         ("half.json", r#"{ "speed": 31, "parameters": { "lateralLayout": 2.5 }, "stop": { "time": 0.01 } }"#, "'lateralLayout' is an Integer: give a whole number from 1 to 6"),
         ("nu.json", r#"{ "speed": 31, "parameters": { "nu": 0.7 }, "stop": { "time": 0.01 } }"#, "at parameters.nu: 0.7 is not allowed: the FMU allows 'nu' from 0 to 0.5"),
@@ -64,7 +64,7 @@ fn out_of_range_parameters_exit_2_once_with_nothing_written() {
     let refused = write(dir.path(), "mw.json", r#"{ "name": "mw", "speed": 31, "parameters": { "mw": 0 }, "stop": { "time": 0.01 } }"#);
     let out = dir.path().join("nested/out");
     let r = run(&[&good, &refused], &out);
-    assert_refused(&r, "mw = 0 is out of range", &out);
+    assert_refused(&r, "at parameters.mw: 0 kg is not allowed: the FMU allows 'mw' ≥ 1 kg", &out);
     assert!(stderr(&r).contains("at parameters.mw"), "names the parameter: {}", stderr(&r));
     assert!(!dir.path().join("nested").exists(), "the folders railsim created are gone again");
 }
@@ -148,6 +148,19 @@ fn implausible_cant_refused_and_supercritical_speed_warned() {
     let p = write(dir.path(), "slow.json", r#"{ "name": "slow", "speed": 31, "stop": { "time": 0.01 } }"#);
     let r = run(&[&p], &dir.path().join("out-slow"));
     assert!(!stderr(&r).contains("critical speed"), "no warning below the critical speed: {}", stderr(&r));
+
+    // Stable throughout the search (λ = 0.03): the FMU's criticalSpeed is the
+    // search's ceiling, 150 m/s, so no warning at 60 m/s, and the summary says
+    // stable with no critical speed found (null).
+    let p = write(dir.path(), "cone.json", r#"{ "name": "cone", "speed": 60, "parameters": { "lambda": 0.03 }, "stop": { "time": 0.01 } }"#);
+    let out = dir.path().join("out-cone");
+    let r = run(&[&p], &out);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    assert!(!stderr(&r).contains("critical speed"), "no warning for a vehicle stable up to 150 m/s: {}", stderr(&r));
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("cone.summary.json")).unwrap()).unwrap();
+    assert!(summary["warnings"].as_array().is_none_or(|w| w.is_empty()), "{}", summary["warnings"]);
+    assert_eq!(summary["stable"], true, "{summary}");
+    assert!(summary["criticalSpeed"].is_null(), "{summary}");
 }
 
 /// Item 6: `--length -5` is read as a number and explained; a `;`-separated

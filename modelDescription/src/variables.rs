@@ -13,6 +13,8 @@ pub enum Causality {
     CalculatedParameter,
     Input,
     Output,
+    /// A continuous state or its derivative (Model Exchange).
+    Local,
 }
 
 impl Causality {
@@ -22,6 +24,7 @@ impl Causality {
             Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -176,6 +179,10 @@ pub enum Binding {
     Input(usize),
     Calculated(Calculated),
     Output(OutputQuantity),
+    /// Slot `k` of the full state vector (`railvehicle::continuous::SLOTS`).
+    State(usize),
+    /// The time derivative of slot `k`.
+    Derivative(usize),
 }
 
 /// One row of the table.
@@ -199,7 +206,7 @@ impl Variable {
     pub fn variability(&self) -> &'static str {
         match self.causality {
             Causality::Parameter | Causality::CalculatedParameter => "fixed",
-            Causality::Input | Causality::Output => "continuous",
+            Causality::Input | Causality::Output | Causality::Local => "continuous",
         }
     }
 
@@ -247,7 +254,7 @@ impl Builder {
     fn parameter(&mut self, p: Param) {
         let info = p.info();
         let ty = if matches!(info.range, Range::Integer(..)) { Type::Integer } else { Type::Real };
-        self.push(info.name.to_owned(), Causality::Parameter, ty, info.unit, info.description.to_owned(), Some(info.default), Binding::Parameter(p));
+        self.push(info.name.to_owned(), Causality::Parameter, ty, info.unit, info.description.to_owned(), Some(railvehicle::finite_encoding(info.default)), Binding::Parameter(p));
     }
 }
 
@@ -298,7 +305,7 @@ pub fn build_table() -> Vec<Variable> {
         (
             "criticalSpeed",
             "m/s",
-            "Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; INF if none; 0.5 if unstable throughout",
+            "Lowest speed in [0.5, 150] m/s at which the vehicle is unstable; 150 if none (stable up to at least 150 m/s); 0.5 if unstable throughout",
             Calculated::CriticalSpeed,
         ),
     ];
@@ -363,7 +370,20 @@ pub fn build_table() -> Vec<Variable> {
         );
     }
     ports(&mut b);
+    states(&mut b);
     b.0
+}
+
+/// Model Exchange's continuous states, each followed by its derivative,
+/// after everything else so that the other variables keep their value
+/// references: the full state vector of every layout
+/// (`railvehicle::continuous::SLOTS`; a slot the layout lacks stays 0).
+fn states(b: &mut Builder) {
+    for (k, s) in railvehicle::continuous::SLOTS.iter().enumerate() {
+        let name = format!("state.{}", s.name);
+        b.push(name.clone(), Causality::Local, Type::Real, s.unit, format!("Continuous state (Model Exchange): {}", s.description), None, Binding::State(k));
+        b.push(format!("der({name})"), Causality::Local, Type::Real, s.derivative_unit, format!("Time derivative of {name}"), None, Binding::Derivative(k));
+    }
 }
 
 /// The co-simulation ports (MODEL.md, "Ports for co-simulation"), after the
