@@ -109,51 +109,63 @@ fn fmi_value(fmu: &Fmu, name: &str, v: Value) -> Result<FmiValue, RunError> {
 }
 
 /// What the run drives, beyond the plan: for the summary.
-struct Drive {
-    inputs: Vec<String>,
-    signals: Vec<Box<dyn Signal>>,
-    curve_window: Option<(f64, f64)>,
-    default_stop: Option<f64>,
+pub struct Drive {
+    /// The FMU's input names, in the order of `signals`.
+    pub inputs: Vec<String>,
+    pub signals: Vec<Box<dyn Signal>>,
+    /// The steady part of the paper's curve [s], for the summary's steady values.
+    pub curve_window: Option<(f64, f64)>,
+    /// The track's own end [s], the run's stop when the scenario gives none.
+    pub default_stop: Option<f64>,
 }
 
-/// `rear_offset`: how far the rear wheelset is behind the front [m] (2 l_wx).
-/// The track inputs come from [`crate::track::Passage`], as in TrackLine.fmu.
-fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f64) -> Result<Drive, RunError> {
+/// The track's inputs as railsim feeds them (the front wheelset's, and the
+/// rear's when the harness delays): one code for the FMU run and for the
+/// FMU-free Python package. `rear_offset`: how far the rear wheelset is behind
+/// the front [m] (2 l_wx). The track inputs come from [`crate::track::Passage`],
+/// as in TrackLine.fmu.
+pub fn track_drive(track: &Track, speed: f64, delay: f64, rear_offset: f64, by_harness: bool) -> Drive {
     let mut d = Drive { inputs: Vec::new(), signals: Vec::new(), curve_window: None, default_stop: None };
-    let by_harness = scenario.rear_delay == RearDelay::Harness;
-    if let Some(track) = &scenario.track {
-        // Which inputs the track drives: a straight record only the lateral ones.
-        let components: &[(usize, Component)] = match track {
-            Track::Curve { entry, ramp, hold, .. } => {
-                let shape = CurveShape { entry: *entry, ramp: *ramp, hold: *hold };
-                let (a, b) = shape.full_curve();
-                // The steady part: the second half of the full curve, once the rear has entered it.
-                d.curve_window = Some((a + delay + 0.5 * (b - a - delay).max(0.0), b));
-                d.default_stop = Some(shape.end() + delay + 3.0);
-                &[(1, Component::Curvature), (2, Component::Cant)]
-            }
-            Track::Line { line, start, .. } => {
-                d.default_stop = Some((line.length() - start) / speed);
-                &[(0, Component::Lateral), (1, Component::Curvature), (2, Component::Cant)]
-            }
-            Track::Straight { record, .. } => {
-                let (x0, x1) = record.span();
-                d.default_stop = Some((x1 - x0) / speed);
-                &[(0, Component::Lateral)]
-            }
-        };
-        let passage = Arc::new(Passage::new(track.clone(), speed, 0.0, rear_offset));
-        let mut add = |names: &[&str; 3], wheelset: Wheelset| {
-            for &(i, component) in components {
-                d.inputs.push(names[i].to_string());
-                d.signals.push(Box::new(PassageSignal { passage: Arc::clone(&passage), wheelset, component }));
-            }
-        };
-        add(&FRONT, Wheelset::Front);
-        if by_harness {
-            add(&REAR, Wheelset::Rear);
+    // Which inputs the track drives: a straight record only the lateral ones.
+    let components: &[(usize, Component)] = match track {
+        Track::Curve { entry, ramp, hold, .. } => {
+            let shape = CurveShape { entry: *entry, ramp: *ramp, hold: *hold };
+            let (a, b) = shape.full_curve();
+            // The steady part: the second half of the full curve, once the rear has entered it.
+            d.curve_window = Some((a + delay + 0.5 * (b - a - delay).max(0.0), b));
+            d.default_stop = Some(shape.end() + delay + 3.0);
+            &[(1, Component::Curvature), (2, Component::Cant)]
         }
+        Track::Line { line, start, .. } => {
+            d.default_stop = Some((line.length() - start) / speed);
+            &[(0, Component::Lateral), (1, Component::Curvature), (2, Component::Cant)]
+        }
+        Track::Straight { record, .. } => {
+            let (x0, x1) = record.span();
+            d.default_stop = Some((x1 - x0) / speed);
+            &[(0, Component::Lateral)]
+        }
+    };
+    let passage = Arc::new(Passage::new(track.clone(), speed, 0.0, rear_offset));
+    let mut add = |names: &[&str; 3], wheelset: Wheelset| {
+        for &(i, component) in components {
+            d.inputs.push(names[i].to_string());
+            d.signals.push(Box::new(PassageSignal { passage: Arc::clone(&passage), wheelset, component }));
+        }
+    };
+    add(&FRONT, Wheelset::Front);
+    if by_harness {
+        add(&REAR, Wheelset::Rear);
     }
+    d
+}
+
+fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f64) -> Result<Drive, RunError> {
+    let by_harness = scenario.rear_delay == RearDelay::Harness;
+    let mut d = match &scenario.track {
+        Some(track) => track_drive(track, speed, delay, rear_offset, by_harness),
+        None => Drive { inputs: Vec::new(), signals: Vec::new(), curve_window: None, default_stop: None },
+    };
     for (name, table) in &scenario.inputs {
         if d.inputs.iter().any(|n| n == name) {
             return Err(RunError::BadInput(format!("inputs.{name}: this input is already driven by the track")));
@@ -166,6 +178,36 @@ fn drive(scenario: &Scenario, fmu: &Fmu, speed: f64, delay: f64, rear_offset: f6
         d.signals.push(Box::new(Table { points: table.clone(), delay: 0.0 }));
     }
     Ok(d)
+}
+
+/// The run's stop [s]: the scenario's, else the track's end, else `fallback` (the FMU's default).
+pub fn stop_time(scenario: &Scenario, speed: f64, default_stop: Option<f64>, fallback: Option<f64>) -> Result<f64, RunError> {
+    match scenario.stop {
+        Some(Stop::Time(t)) => Ok(t),
+        Some(Stop::Distance(x)) if speed > 0.0 => Ok(x / speed),
+        Some(Stop::Distance(_)) => Err(RunError::BadInput("stop.distance needs a vehicle speed".into())),
+        None => default_stop.or(fallback).ok_or_else(|| RunError::BadInput("the scenario has no stop and the FMU no DefaultExperiment stopTime".into())),
+    }
+}
+
+/// The number of communication steps of `step` to `stop` [s]: on a line by
+/// default the last point on the line, and never beyond its end unless it repeats.
+pub fn communication_steps(scenario: &Scenario, speed: f64, step: f64, stop: f64) -> Result<usize, RunError> {
+    let mut steps = (stop / step).round().max(1.0) as usize;
+    if let Some(Track::Line { line, start, .. }) = &scenario.track {
+        // By default the run ends at the last communication point on the line.
+        if scenario.stop.is_none() && steps > 1 && start + speed * steps as f64 * step > line.length() {
+            steps -= 1;
+        }
+        let end = start + speed * steps as f64 * step;
+        if !line.repeats() && end > line.length() + 0.5 * speed * step + 1e-9 {
+            return Err(RunError::BadInput(format!(
+                "stop: the run would end at {end} m, beyond the end of the line at {} m; stop earlier, or give \"repeat\": true in the track",
+                line.length()
+            )));
+        }
+    }
+    Ok(steps)
 }
 
 /// Runs `scenario` on `fmu`; `progress(done, total)` is told how far it is.
@@ -208,26 +250,8 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
         warnings.extend(line.geometry().warnings(speed));
     }
     let drive = drive(scenario, fmu, speed, delay, rear_offset)?;
-    let stop = match scenario.stop {
-        Some(Stop::Time(t)) => t,
-        Some(Stop::Distance(x)) if speed > 0.0 => x / speed,
-        Some(Stop::Distance(_)) => return Err(RunError::BadInput("stop.distance needs a vehicle speed".into())),
-        None => drive.default_stop.or(desc.default_experiment.stop_time).ok_or_else(|| RunError::BadInput("the scenario has no stop and the FMU no DefaultExperiment stopTime".into()))?,
-    };
-    let mut steps = (stop / step).round().max(1.0) as usize;
-    if let Some(Track::Line { line, start, .. }) = &scenario.track {
-        // By default the run ends at the last communication point on the line.
-        if scenario.stop.is_none() && steps > 1 && start + speed * steps as f64 * step > line.length() {
-            steps -= 1;
-        }
-        let end = start + speed * steps as f64 * step;
-        if !line.repeats() && end > line.length() + 0.5 * speed * step + 1e-9 {
-            return Err(RunError::BadInput(format!(
-                "stop: the run would end at {end} m, beyond the end of the line at {} m; stop earlier, or give \"repeat\": true in the track",
-                line.length()
-            )));
-        }
-    }
+    let stop = stop_time(scenario, speed, drive.default_stop, desc.default_experiment.stop_time)?;
+    let steps = communication_steps(scenario, speed, step, stop)?;
 
     let output_names: Vec<String> = match &scenario.outputs {
         Some(names) => names.clone(),
