@@ -176,7 +176,11 @@ pub fn run_json<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<
     let path = Path::new(file);
     let (rec, distance) = py.detach(|| {
         let scenario = Scenario::parse(text, path).map_err(|e| RunError::BadInput(e.to_string()))?;
-        simulate(&scenario)
+        // Named by its file, as railsim names it.
+        simulate(&scenario).map_err(|e| match e {
+            RunError::BadInput(m) => RunError::BadInput(format!("{file}: {m}")),
+            other => other,
+        })
     }).map_err(failure)?;
     let d = PyDict::new(py);
     d.set_item("time", rec.time.to_pyarray(py))?;
