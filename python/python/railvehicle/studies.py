@@ -163,6 +163,13 @@ def evaluate_all(evaluate: Callable[[Any], Any], items: Sequence, *, client=None
     return [x for chunk in gathered for x in chunk]
 
 
+def _check(sets: list[dict]) -> None:
+    """Every set is a vehicle: an unknown name or a value out of range is a
+    ``ParameterError`` here, before any task starts (about 20 µs a set)."""
+    for s in sets:
+        Vehicle(**s)
+
+
 def _stack(values: list) -> np.ndarray:
     return np.array([np.asarray(v, dtype=float) for v in values])
 
@@ -182,6 +189,7 @@ def sweep(evaluate: Callable[[Params], Any], points: Sequence[Params] | Mapping[
     "values": array}`` in the points' order."""
     pts = grid(**points) if isinstance(points, Mapping) else [dict(p) for p in points]
     sets = [{**(base or {}), **p} for p in pts]
+    _check(sets)
     values = evaluate_all(evaluate, sets, client=client, chunk_size=chunk_size, progress=progress, label="sweep")
     return {"points": pts, "values": _stack(values)}
 
@@ -228,12 +236,9 @@ def monte_carlo(evaluate: Callable[[Params], Any], tolerances: Mapping[str, tupl
                 seed: int = 0, base: Params | None = None, client=None, chunk_size: int | None = None,
                 progress: bool = True) -> dict:
     """``evaluate`` on ``n`` random vehicles (``sample``); returns
-    ``{"samples": [...], "values": array}`` in the samples' order. Each
-    sample is checked first (``Vehicle(**s)``): a set out of range is a
-    ``ParameterError`` before any task starts."""
+    ``{"samples": [...], "values": array}`` in the samples' order."""
     sets = sample(tolerances, n, seed, base)
-    for s in sets[:1] + sets[-1:]:
-        Vehicle(**s)
+    _check(sets)
     values = evaluate_all(evaluate, sets, client=client, chunk_size=chunk_size, progress=progress, label="monte-carlo")
     return {"samples": sets, "values": _stack(values)}
 
