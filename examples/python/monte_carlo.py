@@ -187,7 +187,7 @@ def main() -> int:
     a.out.mkdir(parents=True, exist_ok=True)
     (a.out / "monte_carlo.json").write_text(json.dumps(summary, indent=2))
     np.savez(a.out / "monte_carlo.npz", **{f"{k}_values": v for k, v in values.items()},
-             **{f"{k}_samples": np.array([[s.get(p, np.nan) for p in rv.parameters()] for s in samples[k]]) for k in samples},
+             **{f"{k}_samples": np.array([list(rv.Vehicle(**s).params.values()) for s in samples[k]]) for k in samples},
              parameter_names=np.array(list(rv.parameters())), seeds=np.array(seeds))
     title = (f"{a.samples} paired draws (Table 1 tolerances) of the default and Ly6 vehicles at {SPEED:g} m/s; "
              f"time domain: {n_time} draws × {len(seeds)} seeds × {a.length / 1000:g} km")

@@ -154,3 +154,27 @@ def test_bad_input_fails_before_any_task():
         st.optimise(st.J5(), {"csy": (0, 10.0)}, log=["csy"], progress=False)
     with pytest.raises(ValueError, match="only parameters in bounds"):
         st.optimise(st.J5(), {"csy": (1.0, 10.0)}, log=["Ky"], progress=False)
+
+
+def test_the_monte_carlo_example_runs_and_pairs_its_draws(tmp_path):
+    """examples/python/monte_carlo.py on a few samples: its summary is the package's numbers."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "examples/python/monte_carlo.py"
+    r = subprocess.run([sys.executable, str(script), "--samples", "6", "--time-samples", "2", "--seeds", "2", "--length", "300",
+                        "--out", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((tmp_path / "monte_carlo.json").read_text())
+    data = np.load(tmp_path / "monte_carlo.npz")
+    names = list(data["parameter_names"])
+    d, l6 = data["default_samples"], data["Ly6_samples"]
+    # Paired: the same conicity and the same relative deviation of the masses in both vehicles.
+    assert np.array_equal(d[:, names.index("lambda")], l6[:, names.index("lambda")])
+    assert np.array_equal(d[:, names.index("mv")], l6[:, names.index("mv")])
+    first = dict(zip(names, d[0]))
+    assert data["default_values"][0, 0] == rv.Vehicle(**first).j5("track110")
+    assert data["default_values"][0, 1] == rv.Vehicle(**first).critical_speed()
+    assert np.isnan(data["default_values"][5, 2:]).all() and summary["vehicles"]["default"]["timeDomainJ5"]["n"] <= 4
