@@ -97,31 +97,33 @@ def test_the_optimiser_reaches_the_optimum_of_a_dense_scan():
 
 
 def test_a_worker_killed_during_a_study_changes_nothing():
-    evaluate = st.TimeDomainJ5(SHORT, seeds=[5])
-    points = [{"csy": c} for c in np.geomspace(5e3, 5e4, 24)]
+    evaluate = st.TimeDomainJ5(SHORT, seeds=[5, 6])
+    points = [{"csy": c} for c in np.geomspace(5e3, 5e4, 48)]
     want = st.sweep(evaluate, points, progress=False)
     cluster, client = local_cluster()
     try:
         pids = client.run(os.getpid)
-        killed = {}
+        killed, finished = {}, threading.Event()
 
         def kill_a_busy_worker():
             while not killed:
                 busy = [w for w, tasks in client.processing().items() if tasks]
                 if busy:
-                    time.sleep(0.1)
-                    killed[busy[0]] = pids[busy[0]]
+                    time.sleep(0.05)
                     os.kill(pids[busy[0]], signal.SIGKILL)
+                    killed[busy[0]] = (pids[busy[0]], not finished.is_set())
                 time.sleep(0.005)
 
         killer = threading.Thread(target=kill_a_busy_worker, daemon=True)
         killer.start()
-        got = st.sweep(evaluate, points, client=client, chunk_size=2, progress=False)
+        got = st.sweep(evaluate, points, client=client, chunk_size=4, progress=False)
+        finished.set()
         killer.join(timeout=30)
-        assert killed, "no worker was killed during the study"
+        assert killed, "no worker was killed"
+        pid, during = next(iter(killed.values()))
+        assert during, "the worker was killed after the study had finished"
         same(want, got)
         # The killed process is gone (its nanny started a new one).
-        pid = next(iter(killed.values()))
         with pytest.raises(ProcessLookupError):
             os.kill(pid, 0)
     finally:
