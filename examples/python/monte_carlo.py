@@ -63,7 +63,8 @@ def paired_samples(n: int, seed: int) -> dict[str, list[dict]]:
 
 @dataclass(frozen=True)
 class Metrics:
-    """[spectral J5, critical speed, time-domain J5 per seed…] of one vehicle."""
+    """[spectral J5, critical speed, largest real eigenvalue part at 31 m/s,
+    time-domain J5 per seed…] of one vehicle."""
 
     seeds: tuple[int, ...]
     length: float
@@ -72,11 +73,12 @@ class Metrics:
         v = rv.Vehicle(**params)
         spectral = st.J5("track110")(params)
         critical = v.critical_speed()
+        growth = v.max_real_eigenvalue()
         time_domain = np.full(len(self.seeds), np.nan)
-        if self.seeds and v.max_real_eigenvalue() <= THRESHOLD:
+        if self.seeds and growth <= THRESHOLD:
             scenario = {"speed": SPEED, "track": {"type": "straight", "spectrum": "erri-low", "length": self.length}}
             time_domain = st.TimeDomainJ5(scenario, seeds=self.seeds)(params)
-        return np.concatenate([[spectral, critical], time_domain])
+        return np.concatenate([[spectral, critical, growth], time_domain])
 
 
 def percentiles(x: np.ndarray) -> dict:
@@ -88,7 +90,18 @@ def percentiles(x: np.ndarray) -> dict:
             "p5": float(p[0]), "median": float(p[1]), "p95": float(p[2])}
 
 
-def figure(path: Path, values: dict, gain_spec: np.ndarray, gain_time: np.ndarray, title: str) -> bool:
+def shown(x: np.ndarray, lo: float | None = None, hi: float | None = None) -> tuple[np.ndarray, int]:
+    """The finite values within [lo, hi] (default: up to the 99th percentile) and how many lie beyond."""
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        return x, 0
+    lo = x.min() if lo is None else lo
+    hi = np.percentile(x, 99) if hi is None else hi
+    keep = (x >= lo) & (x <= hi)
+    return x[keep], int((~keep).sum())
+
+
+def figure(path: Path, values: dict, gain_spec: np.ndarray, gain_time: np.ndarray, title: str, length: float) -> bool:
     try:
         import matplotlib
 
@@ -99,25 +112,35 @@ def figure(path: Path, values: dict, gain_spec: np.ndarray, gain_time: np.ndarra
         return False
     fig, ax = plt.subplots(2, 2, figsize=(11, 7.5))
     colours = {"default": "tab:blue", "Ly6": "tab:orange"}
+
+    def bins(parts: list[np.ndarray], n: int = 50) -> np.ndarray:
+        both = np.concatenate([p for p in parts if p.size] or [np.zeros(1)])
+        return np.linspace(both.min(), both.max() if both.max() > both.min() else both.min() + 1.0, n + 1)
+
+    panels = {}
     for name, v in values.items():
-        j5 = v[:, 0][np.isfinite(v[:, 0])]
-        ax[0, 0].hist(j5, bins=40, alpha=0.6, color=colours[name], label=f"{name} (n = {j5.size})")
-        vc = v[:, 1][np.isfinite(v[:, 1])]
-        ax[0, 1].hist(vc, bins=40, alpha=0.6, color=colours[name], label=name)
-        td = v[:, 2:].ravel()
-        td = td[np.isfinite(td)]
+        j5, beyond_j5 = shown(v[:, 0])
+        vc, _ = shown(v[:, 1], hi=np.inf)
+        td, beyond_td = shown(v[:, 3:].ravel())
+        panels[name] = (j5, beyond_j5, int(np.sum(~np.isfinite(v[:, 0]))), vc, 100 * np.mean(v[:, 2] <= THRESHOLD), td, beyond_td)
+    b_j5 = bins([p[0] for p in panels.values()])
+    b_vc = bins([p[3] for p in panels.values()])
+    b_td = bins([p[5] for p in panels.values()])
+    for name, (j5, beyond_j5, unstable, vc, stable, td, beyond_td) in panels.items():
+        ax[0, 0].hist(j5, bins=b_j5, alpha=0.6, color=colours[name], label=f"{name}: {j5.size} shown, {beyond_j5} beyond, {unstable} unstable")
+        ax[0, 1].hist(vc, bins=b_vc, alpha=0.6, color=colours[name], label=f"{name}: stable at {SPEED:g} m/s {stable:.1f} %")
         if td.size:
-            ax[1, 0].hist(td, bins=40, alpha=0.6, color=colours[name], label=f"{name} (n = {td.size})")
-    ax[0, 0].set(xlabel="spectral J5 on track110 [m/s²]", ylabel="samples", title="J5, spectral")
+            ax[1, 0].hist(td, bins=b_td, alpha=0.6, color=colours[name], label=f"{name}: {td.size} runs shown, {beyond_td} beyond")
+    ax[0, 0].set(xlabel="spectral J5 on track110 [m/s²]", ylabel="samples", title="J5, spectral (to the 99th percentile)")
     ax[0, 1].axvline(SPEED, color="k", lw=0.8, ls="--")
-    ax[0, 1].set(xlabel="critical speed [m/s]", ylabel="samples", title=f"critical speed (dashed: {SPEED:g} m/s)")
-    ax[1, 0].set(xlabel="time-domain J5, 5 km ERRI low, per seed [m/s²]", ylabel="runs", title="J5, time domain")
-    g = gain_spec[np.isfinite(gain_spec)]
-    ax[1, 1].hist(100 * g, bins=40, alpha=0.6, color="tab:green", label=f"spectral (n = {g.size})")
-    gt = gain_time[np.isfinite(gain_time)]
-    if gt.size:
-        ax[1, 1].hist(100 * gt, bins=40, alpha=0.6, color="tab:red", label=f"time domain (n = {gt.size})")
-    ax[1, 1].set(xlabel="Ly6 gain: 1 − J5(Ly6)/J5(default) [%]", ylabel="count", title="the paper's Ly6 gain as a distribution")
+    ax[0, 1].set(xlabel="critical speed: first crossing [m/s]", ylabel="samples", title=f"critical speed (dashed: {SPEED:g} m/s)")
+    ax[1, 0].set(xlabel=f"time-domain J5, {length / 1000:g} km ERRI low, per seed [m/s²]", ylabel="runs",
+                 title="J5, time domain (samples stable at 31 m/s; to the 99th percentile)")
+    for label, gains, colour in [("spectral", gain_spec, "tab:green"), ("time domain", gain_time, "tab:red")]:
+        g, beyond = shown(100 * gains, lo=-50.0, hi=100.0)
+        if g.size:
+            ax[1, 1].hist(g, bins=np.linspace(-50, 70, 61), alpha=0.6, color=colour, label=f"{label}: {g.size} shown, {beyond} below -50 %")
+    ax[1, 1].set(xlabel="Ly6 gain: 1 − J5(Ly6)/J5(default) [%]", ylabel="count", title="the paper's Ly6 gain as a distribution (both stable)")
     for a in ax.ravel():
         a.legend(fontsize=8)
     fig.suptitle(title, fontsize=10)
@@ -161,7 +184,7 @@ def main() -> int:
             with_time = st.sweep(Metrics(seeds, a.length), sets[:n_time], client=client) if n_time else None
             without = st.sweep(Metrics((), a.length), sets[n_time:], client=client) if n_time < a.samples else None
             parts = [r["values"] for r in (with_time, without) if r is not None]
-            width = 2 + len(seeds)
+            width = 3 + len(seeds)
             values[name] = np.vstack([np.pad(p, ((0, 0), (0, width - p.shape[1])), constant_values=np.nan) for p in parts])
     finally:
         if client is not None:
@@ -172,13 +195,13 @@ def main() -> int:
 
     d, l6 = values["default"], values["Ly6"]
     gain_spec = 1.0 - l6[:, 0] / d[:, 0]
-    gain_time = (1.0 - l6[:, 2:] / d[:, 2:]).ravel()
+    gain_time = (1.0 - l6[:, 3:] / d[:, 3:]).ravel()
     summary = {
         "samples": a.samples, "timeDomainSamples": n_time, "seeds": len(seeds), "lengthM": a.length, "speed": SPEED,
         "drawSeed": a.seed, "wallTimeS": wall,
         "tolerances": "masses and inertias ±5 %, suspension stiffnesses, dampings and inertances ±10 %, conicity 0.1–0.4 (paired draws)",
         "vehicles": {name: {"spectralJ5": percentiles(v[:, 0]), "criticalSpeed": percentiles(v[:, 1]),
-                            "stableAt31": float(np.mean(v[:, 1] > SPEED)), "timeDomainJ5": percentiles(v[:, 2:].ravel())}
+                            "stableAt31": float(np.mean(v[:, 2] <= THRESHOLD)), "timeDomainJ5": percentiles(v[:, 3:].ravel())}
                      for name, v in values.items()},
         "ly6Gain": {"spectral": percentiles(gain_spec), "timeDomain": percentiles(gain_time)},
         "nominal": {name: {"spectralJ5": rv.Vehicle(**p, V=SPEED).j5("track110"), "criticalSpeed": rv.Vehicle(**p).critical_speed()}
@@ -191,7 +214,7 @@ def main() -> int:
              parameter_names=np.array(list(rv.parameters())), seeds=np.array(seeds))
     title = (f"{a.samples} paired draws (Table 1 tolerances) of the default and Ly6 vehicles at {SPEED:g} m/s; "
              f"time domain: {n_time} draws × {len(seeds)} seeds × {a.length / 1000:g} km")
-    drew = figure(a.out / "monte_carlo.png", values, gain_spec, gain_time, title)
+    drew = figure(a.out / "monte_carlo.png", values, gain_spec, gain_time, title, a.length)
 
     g = summary["ly6Gain"]
     print(f"{a.samples} samples ({n_time} × {len(seeds)} seeds in the time domain) in {wall:.1f} s")
@@ -201,7 +224,8 @@ def main() -> int:
               f"critical speed {c['median']:.1f} m/s ({c['p5']:.1f}–{c['p95']:.1f}), stable at {SPEED:g} m/s: {100 * s['stableAt31']:.1f} %")
     for kind in ("spectral", "timeDomain"):
         if g[kind].get("n"):
-            print(f"  Ly6 gain, {kind}: median {100 * g[kind]['median']:.1f} % (5–95 %: {100 * g[kind]['p5']:.1f}–{100 * g[kind]['p95']:.1f} %)")
+            print(f"  Ly6 gain, {kind}: median {100 * g[kind]['median']:.1f} % (5–95 %: {100 * g[kind]['p5']:.1f}–{100 * g[kind]['p95']:.1f} %; "
+                  f"{g[kind]['n']} pairs with both vehicles stable)")
     print(f"  written: {a.out}/monte_carlo.json, .npz{', .png' if drew else ''}")
     return 0
 

@@ -179,4 +179,4 @@ def test_the_monte_carlo_example_runs_and_pairs_its_draws(tmp_path):
     first = dict(zip(names, d[0]))
     assert data["default_values"][0, 0] == rv.Vehicle(**first).j5("track110")
     assert data["default_values"][0, 1] == rv.Vehicle(**first).critical_speed()
-    assert np.isnan(data["default_values"][5, 2:]).all() and summary["vehicles"]["default"]["timeDomainJ5"]["n"] <= 4
+    assert np.isnan(data["default_values"][5, 3:]).all() and summary["vehicles"]["default"]["timeDomainJ5"]["n"] <= 4
