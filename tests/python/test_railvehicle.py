@@ -234,8 +234,9 @@ def test_a_value_out_of_range_names_the_parameter_and_its_range(name, value):
 def test_unknown_and_mistyped_parameters():
     with pytest.raises(rv.ParameterError, match="unknown parameter 'Kyy'; known parameters: lateralLayout"):
         rv.Vehicle(Kyy=1.0)
-    with pytest.raises(rv.ParameterError, match=r"parameter csy = 'stiff' is not a number.*0 <= value < inf"):
+    with pytest.raises(rv.ParameterError, match="parameter csy = 'stiff' is not a number") as e:
         rv.Vehicle(csy="stiff")
+    assert RANGES["csy"]["range"] in str(e.value)
     with pytest.raises(rv.ParameterError, match="parameter V = True is not a number"):
         rv.Vehicle(V=True)
     with pytest.raises(rv.ParameterError, match="parameter Ky = -5"):

@@ -146,8 +146,9 @@ def test_progress_is_shown_on_stderr(capsys):
 
 
 def test_bad_input_fails_before_any_task():
-    with pytest.raises(rv.ParameterError, match=r"parameter lambda = -0\.\d+ is out of range: allowed is 0 <= value < inf"):
+    with pytest.raises(rv.ParameterError, match=r"parameter lambda = -0\.\d+ is out of range") as e:
         st.monte_carlo(st.J5(), {"lambda": (-0.2, 0.1)}, 50, seed=0, progress=False)
+    assert rv.parameters()["lambda"]["range"] in str(e.value)
     with pytest.raises(ValueError, match=r"tolerances \['mv'\]"):
         st.monte_carlo(st.J5(), {"mv": (3e4, math.inf)}, 5, progress=False)
     with pytest.raises(rv.ParameterError, match="unknown parameter 'Kyy'"):
