@@ -131,6 +131,12 @@ def test_a_worker_killed_during_a_study_changes_nothing():
         cluster.close()
 
 
+def test_time_domain_j5_is_the_runs_and_a_swept_speed_replaces_the_scenarios():
+    evaluate = st.TimeDomainJ5(SHORT, seeds=[4])
+    want = rv.run({**SHORT, "speed": 25.0, "parameters": {"csy": 2e4}, "track": {**SHORT["track"], "seed": 4}})["carbody.ayRms"][-1]
+    assert evaluate({"V": 25.0, "csy": 2e4})[0] == want
+
+
 def test_chunks_cover_the_study_in_order():
     assert st.chunks(10, None, 2) == [range(0, 2), range(2, 4), range(4, 6), range(6, 8), range(8, 10)]
     assert st.chunks(7, 3, 5) == [range(0, 3), range(3, 6), range(6, 7)]

@@ -69,6 +69,10 @@ class TimeDomainJ5:
 
     def __call__(self, params: Params) -> float | np.ndarray:
         base = dict(self.scenario)
+        params = dict(params)
+        if "speed" in base and "V" in params:
+            # The scenario's speed is the parameter V: a swept V replaces it.
+            base["speed"] = params.pop("V")
         base["parameters"] = {**base.get("parameters", {}), **params}
         base["outputs"] = ["carbody.ayRms"]
         if self.seeds is None:
