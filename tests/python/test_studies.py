@@ -187,3 +187,22 @@ def test_the_monte_carlo_example_runs_and_pairs_its_draws(tmp_path):
     assert data["default_values"][0, 0] == rv.Vehicle(**first).j5("track110")
     assert data["default_values"][0, 1] == rv.Vehicle(**first).critical_speed()
     assert np.isnan(data["default_values"][5, 3:]).all() and summary["vehicles"]["default"]["timeDomainJ5"]["n"] <= 4
+
+
+def test_the_optimiser_asks_for_whole_generations(capsys):
+    """Ask/tell: the initial population and then each generation are one map each, in chunks."""
+    r = st.optimise(st.J5(), {"csy": (1e3, 1e5), "Ky": (1e5, 5e5)}, log=["csy"], seed=1, popsize=4, maxiter=5, chunk_size=3)
+    lines = capsys.readouterr().err.replace("\r", "\n").splitlines()
+    done = [l for l in lines if l.startswith("optimise generation") and l.endswith(" tasks") and l.split(": ")[1].split("/")[0] == l.split("/")[1].split(" ")[0]]
+    assert len(done) == r["nit"] + 1
+    population = r["nfev"] // (r["nit"] + 1)
+    assert r["nfev"] == population * (r["nit"] + 1) and population == 8  # popsize × dimensions
+    assert all(l.endswith(f"{-(-population // 3)}/{-(-population // 3)} tasks") for l in done)
+
+
+def test_a_vehicle_pickles_by_its_parameters():
+    import pickle
+
+    v = rv.Vehicle(lateralLayout=6, ksy=2.92e5, bsy=6.42e3, V=40.0)
+    w = pickle.loads(pickle.dumps(v))
+    assert w.params == v.params and w.critical_speed() == v.critical_speed()
