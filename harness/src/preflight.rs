@@ -164,6 +164,11 @@ pub fn above_critical_speed(instance: &mut crate::fmi::Instance, speed: f64) -> 
         Ok(crate::fmi::Value::Real(v)) => v,
         _ => return None,
     };
+    critical_speed_warning(speed, critical)
+}
+
+/// The warning for a run at `speed` [m/s] at or above the vehicle's `critical` speed (else none).
+pub fn critical_speed_warning(speed: f64, critical: f64) -> Option<String> {
     (critical.is_finite() && speed >= critical).then(|| {
         format!("the speed {speed} m/s is above the critical speed {critical:.2} m/s: expect hunting, and results that do not settle")
     })

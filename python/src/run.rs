@@ -15,7 +15,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use railsim::run::{Plan, RearDelay, Recording, Scenario, Signal, Slave, Table, Track, Value};
 use railsim::session::{communication_steps, stop_time, track_drive, Drive, RunError};
-use railvehicle::stability::max_real_eigenvalue;
+use railsim::preflight::critical_speed_warning;
+use railvehicle::stability::{critical_speed, max_real_eigenvalue};
 use railvehicle::{Inputs, Parameters, Simulator, Vehicle, N_INPUTS};
 
 use crate::errors;
@@ -112,15 +113,27 @@ fn add_tables(scenario: &Scenario, d: &mut Drive) -> Result<(), RunError> {
     Ok(())
 }
 
-/// The recording of `scenario` and its speed and start distance.
-pub fn simulate(scenario: &Scenario) -> Result<(Recording, Option<(f64, f64)>), RunError> {
+/// What a run gives: the recording, the speed and start distance of a
+/// vehicle run, and what railsim would warn about.
+pub struct Simulated {
+    pub recording: Recording,
+    pub distance: Option<(f64, f64)>,
+    pub warnings: Vec<String>,
+}
+
+/// Runs `scenario` on the model crate.
+pub fn simulate(scenario: &Scenario) -> Result<Simulated, RunError> {
     if scenario.rear_delay == RearDelay::Fmu {
         return Err(RunError::BadInput("rearDelay: \"fmu\" needs the FMU's delay line; the FMU-free package delays in the harness (\"harness\", the default)".into()));
     }
     let params = parameters(scenario)?;
+    let is_vehicle_run = scenario.track.is_some() || scenario.speed.is_some();
     let vehicle = Vehicle::try_new(&params).map_err(|e| RunError::BadInput(format!("parameters: these values give no usable model: {e}")))?;
     max_real_eigenvalue(&vehicle).map_err(|e| RunError::BadInput(format!("parameters: these values give no usable model: {e}")))?;
-    let is_vehicle_run = scenario.track.is_some() || scenario.speed.is_some();
+    let mut warnings = scenario.warnings.clone();
+    if let (true, Ok(critical)) = (is_vehicle_run, critical_speed(&params)) {
+        warnings.extend(critical_speed_warning(params.speed(), critical.value()));
+    }
     let (speed, delay) = if is_vehicle_run { (params.speed(), vehicle.derived().delay) } else { (0.0, 0.0) };
     let rear_offset = 2.0 * params.get(railvehicle::Param::Lwx);
     let mut drive = match &scenario.track {
@@ -151,13 +164,17 @@ pub fn simulate(scenario: &Scenario) -> Result<(Recording, Option<(f64, f64)>), 
             }
         }
     }
-    let slots = drive.inputs.iter().map(|n| match by_name(n).map(|v| v.binding) {
-        Some(Binding::Input(j)) => j,
-        _ => unreachable!("track inputs are the FMU's"),
-    });
+    let slots = drive
+        .inputs
+        .iter()
+        .map(|n| match by_name(n).map(|v| v.binding) {
+            Some(Binding::Input(j)) => Ok(j),
+            _ => Err(RunError::Fmu(format!("{n} is not an input of the vehicle's variable table (a build of mismatched crates)"))),
+        })
+        .collect::<Result<Vec<usize>, RunError>>()?;
     let derivatives = scenario.input_derivatives.unwrap_or(true);
     let plan = Plan { start: 0.0, step, steps, inputs: drive.signals, derivatives, names, units };
-    let mut slave = ModelSlave { sim: Simulator::from_vehicle(vehicle), slots: slots.collect(), u: [0.0; N_INPUTS], slopes: None, outputs };
+    let mut slave = ModelSlave { sim: Simulator::from_vehicle(vehicle), slots, u: [0.0; N_INPUTS], slopes: None, outputs };
     let u0: Vec<f64> = plan.inputs.iter().map(|s| s.value(0.0)).collect();
     slave.set_inputs(&u0).map_err(RunError::Fmu)?;
     let rec = plan.execute(&mut slave, &mut |_| {}).map_err(|e| RunError::Fmu(e.to_string()))?;
@@ -165,16 +182,20 @@ pub fn simulate(scenario: &Scenario) -> Result<(Recording, Option<(f64, f64)>), 
         Some(Track::Line { start, .. } | Track::Straight { start, .. }) => *start,
         _ => 0.0,
     };
-    Ok((rec, is_vehicle_run.then_some((speed, start))))
+    if let Some(Track::Line { line, .. }) = &scenario.track {
+        warnings.extend(line.geometry().warnings(speed));
+    }
+    Ok(Simulated { recording: rec, distance: is_vehicle_run.then_some((speed, start)), warnings })
 }
 
-/// Runs the scenario JSON `text` (relative paths from `file`'s folder);
-/// `{"time": …, "distance": …, output: …}` as NumPy arrays.
+/// Runs the scenario JSON `text` (relative paths from `file`'s folder):
+/// `{"time": …, "distance": …, output: …}` as NumPy arrays, and the
+/// warnings railsim would print.
 #[pyfunction]
 #[pyo3(signature = (text, file = "<scenario>"))]
-pub fn run_json<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<'py, PyDict>> {
+pub fn run_json<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<(Bound<'py, PyDict>, Vec<String>)> {
     let path = Path::new(file);
-    let (rec, distance) = py.detach(|| {
+    let run = py.detach(|| {
         let scenario = Scenario::parse(text, path).map_err(|e| RunError::BadInput(e.to_string()))?;
         // Named by its file, as railsim names it.
         simulate(&scenario).map_err(|e| match e {
@@ -183,6 +204,7 @@ pub fn run_json<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<
         })
     }).map_err(failure)?;
     let d = PyDict::new(py);
+    let (rec, distance) = (&run.recording, run.distance);
     d.set_item("time", rec.time.to_pyarray(py))?;
     if let Some((speed, start)) = distance {
         // railsim's expression for its distance column, so the two agree to the bit.
@@ -194,5 +216,5 @@ pub fn run_json<'py>(py: Python<'py>, text: &str, file: &str) -> PyResult<Bound<
         let column: Vec<f64> = rec.data.iter().skip(j).step_by(width).copied().collect();
         d.set_item(name, column.to_pyarray(py))?;
     }
-    Ok(d)
+    Ok((d, run.warnings))
 }

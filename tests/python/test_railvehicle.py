@@ -291,3 +291,18 @@ def test_a_bad_scenario_is_railsims_message(scenario, path, tmp_path):
 def test_a_diverging_run_raises_and_does_not_crash():
     with pytest.raises(rv.ModelError, match="overflow|grows beyond"):
         rv.run({"speed": 31.0, "stop": {"time": 1.0}, "inputs": {"track1.y": [[0, 0], [0.1, 1e300]]}})
+
+
+def test_railsims_warnings_are_run_warnings(tmp_path):
+    scenario = {"name": "fast", "speed": 60.0, "stop": {"time": 0.2}, "outputs": ["carbody.ay"]}
+    r, _ = railsim_run(tmp_path, scenario)
+    assert r.returncode == 0, r.stderr
+    theirs = json.loads((tmp_path / "out" / "fast.summary.json").read_text())["warnings"]
+    with pytest.warns(rv.RunWarning) as caught:
+        rv.run(scenario)
+    ours = [str(w.message) for w in caught]
+    assert ours and all(w in theirs for w in ours) and "critical speed 51.07 m/s" in ours[0]
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rv.run({**scenario, "speed": 31.0})  # stable: no warning

@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import warnings
 from typing import Any, Mapping
 
 from ._railvehicle import (
@@ -35,6 +36,7 @@ __all__ = [
     "DEFAULT_STEP_SIZE",
     "ModelError",
     "ParameterError",
+    "RunWarning",
     "ScenarioError",
     "Vehicle",
     "input_names",
@@ -43,6 +45,10 @@ __all__ = [
     "run",
     "scenario_json",
 ]
+
+
+class RunWarning(UserWarning):
+    """A warning railsim would print for the run (the run goes ahead)."""
 
 
 def _vehicle_from_params(params: Mapping[str, float]) -> Vehicle:
@@ -77,7 +83,8 @@ def run(scenario: Mapping[str, Any] | str | os.PathLike, *, base_dir: str | os.P
     (default: the file's folder, or the working directory for a dict).
     A bad scenario raises ``ScenarioError`` with railsim's message and JSON
     path; with the harness delaying the rear wheelset (the default) the
-    outputs equal railsim's bit for bit.
+    outputs equal railsim's bit for bit. What railsim warns about (an
+    unstable vehicle, a line's doubtful geometry) is a ``RunWarning``.
     """
     if isinstance(scenario, Mapping):
         text = scenario_json(scenario)
@@ -92,4 +99,7 @@ def run(scenario: Mapping[str, Any] | str | os.PathLike, *, base_dir: str | os.P
             raise ScenarioError(f"{file}: at .: cannot read: {e}") from None
         if base_dir is not None:
             file = os.path.join(os.fspath(base_dir), os.path.basename(file))
-    return run_json(text, file)
+    result, warned = run_json(text, file)
+    for w in warned:  # what railsim prints as warnings (an unstable vehicle, unused record columns, a line's doubts)
+        warnings.warn(w, RunWarning, stacklevel=2)
+    return result

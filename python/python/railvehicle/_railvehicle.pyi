@@ -53,5 +53,5 @@ def output_names() -> list[str]:
 def input_names() -> list[str]:
     """The FMU's Real inputs in the model's input order."""
 
-def run_json(text: str, file: str = "<scenario>") -> dict[str, npt.NDArray[np.float64]]:
-    """Runs the scenario JSON ``text`` (relative paths from ``file``'s folder)."""
+def run_json(text: str, file: str = "<scenario>") -> tuple[dict[str, npt.NDArray[np.float64]], list[str]]:
+    """Runs the scenario JSON ``text`` (relative paths from ``file``'s folder): the outputs and railsim's warnings."""
