@@ -20,7 +20,10 @@ try:
 except ImportError as e:  # a missing package is a failure, not a skip
     pytest.fail(f"the Python package railvehicle is not installed ({e}): scripts/setup builds and installs it", pytrace=False)
 
-distributed = pytest.importorskip("distributed", reason="dask.distributed is pinned in tests/python/requirements.txt")
+try:
+    import distributed
+except ImportError as e:  # pinned in tests/python/requirements.txt: missing is a failure
+    pytest.fail(f"dask.distributed is not installed ({e}): scripts/setup installs tests/python/requirements.txt", pytrace=False)
 
 # Short time-domain runs on synthesised straight track: each seed its own record.
 SHORT = {"speed": 31.0, "track": {"type": "straight", "spectrum": "erri-low", "length": 1000}, "stop": {"distance": 400}}
