@@ -144,15 +144,9 @@ impl Discretisation {
         }
         let z = &z[..m];
 
-        let mut integral = 0.0;
-        for (i, zi) in z.iter().enumerate() {
-            let row = &self.gram[self.gram_rows[i]..self.gram_rows[i] + (m - i)];
-            integral += zi * dot(row, &z[i..]);
-        }
+        let integral = gram_integral(&self.gram, &self.gram_rows, z);
         let mut next = [0.0; MAX_AUGMENTED];
-        for (i, xi) in next[..n].iter_mut().enumerate() {
-            *xi = dot(&self.update[i * full..i * full + m], z);
-        }
+        propagate(&self.update, full, z, &mut next[..n]);
         if !(integral.is_finite() && next[..n].iter().all(|v| v.is_finite())) {
             return None;
         }
@@ -271,6 +265,27 @@ fn exponential_and_gram(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> Result<(D
         }
     }
     Ok((phi, w))
+}
+
+/// `zᵀ W z` from the packed upper triangle of `W` (kept apart so that profiles show it).
+#[inline(never)]
+fn gram_integral(gram: &[f64], gram_rows: &[usize], z: &[f64]) -> f64 {
+    let m = z.len();
+    let mut integral = 0.0;
+    for (i, zi) in z.iter().enumerate() {
+        let row = &gram[gram_rows[i]..gram_rows[i] + (m - i)];
+        integral += zi * dot(row, &z[i..]);
+    }
+    integral
+}
+
+/// `next = [Φ | Γ0 | Γ1] z` (rows of `width`, the first `z.len()` columns used).
+#[inline(never)]
+fn propagate(update: &[f64], width: usize, z: &[f64], next: &mut [f64]) {
+    let m = z.len();
+    for (i, xi) in next.iter_mut().enumerate() {
+        *xi = dot(&update[i * width..i * width + m], z);
+    }
 }
 
 #[inline]

@@ -16,6 +16,9 @@ use crate::track::StandIn;
 
 use super::{default_fmu, Failure};
 
+mod instructions;
+mod scipy;
+
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// The FMU (default $RAILSIM_FMU or target/fmu/TwoAxleRailVehicle.fmu).
@@ -39,6 +42,15 @@ pub struct Args {
     /// Communication step for --systems [s] (default: each SSD's).
     #[arg(long, requires = "systems")]
     step: Option<f64>,
+    /// Also count instructions per step with valgrind's callgrind (repeatable, unlike wall time).
+    #[arg(long)]
+    instructions: bool,
+    /// Steps of the counted runs (default 20000; the count per step does not depend on it).
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Run only this loop, once (what --instructions runs under callgrind).
+    #[arg(long, hide = true)]
+    count_loop: Option<instructions::Loop>,
 }
 
 const SPEED: f64 = 31.0;
@@ -56,8 +68,12 @@ fn steps() -> usize {
     (LENGTH / SPEED / STEP).round() as usize
 }
 
-/// (b): the model crate's exact FOH step and all outputs, in a plain loop.
-fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>) -> Result<(f64, f64), Failure> {
+/// The FMU's outputs before the ports existed: the 43 the bench records.
+const RECORDED: usize = 43;
+
+/// (b): the model crate's exact FOH step and the same outputs, in a plain loop
+/// over `n` steps; the wall time.
+fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>, n: usize) -> Result<f64, Failure> {
     let mut params = Parameters::default();
     for (k, v) in bench_parameters() {
         params.set_by_name(&k, v).map_err(|e| Failure::bad_input(e.to_string()))?;
@@ -66,9 +82,17 @@ fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>) -> Result<(f64,
     let td = sim.vehicle().derived().delay;
     let front = RecordSignal::new(record.clone(), SPEED, 0.0, 0.0);
     let rear = RecordSignal::new(record.clone(), SPEED, 0.0, SPEED * td);
-    let n = steps();
-    let mut kept = Vec::with_capacity((n + 1) * 43);
+    let mut kept = Vec::with_capacity((n + 1) * RECORDED);
     let began = Instant::now();
+    bare_steps(&mut sim, &front, &rear, n, &mut kept)?;
+    let secs = began.elapsed().as_secs_f64();
+    std::hint::black_box(&kept);
+    Ok(secs)
+}
+
+/// The measured loop of (b); not inlined, so that callgrind can find it.
+#[inline(never)]
+fn bare_steps(sim: &mut Simulator, front: &RecordSignal, rear: &RecordSignal, n: usize, kept: &mut Vec<f64>) -> Result<(), Failure> {
     for k in 0..n {
         let t = k as f64 * STEP;
         let h = (k + 1) as f64 * STEP - t;
@@ -87,12 +111,11 @@ fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>) -> Result<(f64,
             }
         }
     }
-    let secs = began.elapsed().as_secs_f64();
-    Ok((secs, sim.ay_rms() + kept.len() as f64 * 0.0))
+    Ok(())
 }
 
 /// (c): fmpy on the same FMU with the same inputs (front and harness-delayed rear).
-fn fmpy(python: &Path, fmu: &Path, record_csv: &Path, td: f64) -> Result<f64, String> {
+fn fmpy(python: &Path, fmu: &Path, record_csv: &Path, td: f64, outputs: &[String]) -> Result<f64, String> {
     let params: Vec<String> = bench_parameters().iter().map(|(k, v)| format!("'{k}': {v}")).collect();
     let script = format!(
         r#"
@@ -108,7 +131,7 @@ sig['time'] = t; sig['track1.y'] = at({v} * t); sig['track2.y'] = at({v} * t - {
 start = {{{params}}}
 start['lateralLayout'] = int(start['lateralLayout']); start['longitudinalLayout'] = int(start['longitudinalLayout'])
 t0 = time.perf_counter()
-r = fmpy.simulate_fmu({fmu:?}, stop_time=t[-1], step_size={h}, output_interval={h}, input=sig, start_values=start)
+r = fmpy.simulate_fmu({fmu:?}, stop_time=t[-1], step_size={h}, output_interval={h}, input=sig, start_values=start, output={outputs:?})
 print(time.perf_counter() - t0)
 "#,
         csv = record_csv.display().to_string(),
@@ -117,7 +140,8 @@ print(time.perf_counter() - t0)
         h = STEP,
         v = SPEED,
         td = td,
-        params = params.join(", ")
+        params = params.join(", "),
+        outputs = outputs
     );
     let out = Command::new(python).arg("-c").arg(script).output().map_err(|e| format!("cannot run {}: {e}", python.display()))?;
     if !out.status.success() {
@@ -176,15 +200,9 @@ fn line_bench(fmu: &Fmu, straight_rtf: f64) -> Result<(), Failure> {
     Ok(())
 }
 
-pub fn execute(a: Args) -> Result<(), Failure> {
-    if a.systems {
-        let python = a.python.clone().or_else(|| Some(PathBuf::from(".venv/bin/python")).filter(|p| p.exists())).unwrap_or_else(|| PathBuf::from("python3"));
-        return super::system::bench(&a.ssp, a.stop, a.step, &python);
-    }
-    let fmu_path = a.fmu.unwrap_or_else(default_fmu);
-    let fmu = Fmu::open(&fmu_path)?;
-    let record = std::sync::Arc::new(StandIn::named("track110").expect("a stand-in").record().map_err(|e| Failure::run(e.to_string()))?);
-    let scenario = Scenario {
+/// The straight-track scenario of (a), over `n` steps, recording `outputs`.
+fn scenario(record: &std::sync::Arc<crate::track::TrackRecord>, n: usize, outputs: Vec<String>) -> Scenario {
+    Scenario {
         name: "bench".into(),
         fmu: None,
         speed: Some(SPEED),
@@ -192,37 +210,73 @@ pub fn execute(a: Args) -> Result<(), Failure> {
         track: Some(Track::Straight { record: record.clone(), start: 0.0, source: "stand-in track110".into() }),
         inputs: Vec::new(),
         step: Some(STEP),
-        stop: Some(crate::run::Stop::Time(steps() as f64 * STEP)),
-        outputs: None,
+        stop: Some(crate::run::Stop::Time(n as f64 * STEP)),
+        outputs: Some(outputs),
         rear_delay: RearDelay::Harness,
         input_derivatives: Some(true),
         assess: None,
         warnings: Vec::new(),
         written: Default::default(),
-    };
+    }
+}
+
+/// The FMU's first [`RECORDED`] Real outputs, in its order.
+fn recorded_outputs(fmu: &Fmu) -> Vec<String> {
+    let vars = &fmu.description().variables;
+    vars.iter().filter(|v| v.causality == crate::fmi::Causality::Output && v.scalar_type() == crate::fmi::ScalarType::Real).take(RECORDED).map(|v| v.name.clone()).collect()
+}
+
+fn python(a: &Option<PathBuf>) -> PathBuf {
+    a.clone().or_else(|| Some(PathBuf::from(".venv/bin/python")).filter(|p| p.exists())).unwrap_or_else(|| PathBuf::from("python3"))
+}
+
+pub fn execute(a: Args) -> Result<(), Failure> {
+    if a.systems {
+        return super::system::bench(&a.ssp, a.stop, a.step, &python(&a.python));
+    }
+    let fmu_path = a.fmu.clone().unwrap_or_else(default_fmu);
+    let fmu = Fmu::open(&fmu_path)?;
+    let record = std::sync::Arc::new(StandIn::named("track110").expect("a stand-in").record().map_err(|e| Failure::run(e.to_string()))?);
+    let outputs = recorded_outputs(&fmu);
+    if let Some(which) = a.count_loop {
+        // One loop only, for callgrind (instructions::report).
+        let n = a.steps.unwrap_or(steps());
+        return match which {
+            instructions::Loop::Bare => bare_loop(&record, n).map(|_| ()),
+            instructions::Loop::Harness => crate::session::run(&scenario(&record, n, outputs), &fmu, &mut |_, _| {}).map(|_| ()).map_err(Failure::from),
+        };
+    }
+    let scenario = scenario(&record, steps(), outputs.clone());
     println!("railsim bench: 5 km straight (stand-in track110) at {SPEED} m/s, {} steps of {STEP} s, Ly6 + Lx2, FOH inputs", steps());
     // Warm up caches and the allocator once, then measure.
     let _ = crate::session::run(&Scenario { stop: Some(crate::run::Stop::Time(1.0)), ..scenario.clone() }, &fmu, &mut |_, _| {});
     let began = Instant::now();
     let outcome = crate::session::run(&scenario, &fmu, &mut |_, _| {})?;
     let harness = began.elapsed().as_secs_f64();
-    let (bare, _) = bare_loop(&record)?;
+    let bare = bare_loop(&record, steps())?;
     let sim_time = steps() as f64 * STEP;
     let looped = outcome.loop_time.as_secs_f64();
-    println!("  (a) harness through the FMU, {} outputs recorded: {harness:>8.3} s  ({:.0}x real time; the loop alone {looped:.3} s)", outcome.recording.width(), sim_time / harness);
+    println!("  (a) harness through the FMU, {} outputs recorded: {harness:>8.3} s  ({:.0}x real time; the loop alone {looped:.3} s)", outputs.len(), sim_time / harness);
     println!("  (b) bare model-crate loop (exact step + outputs):  {bare:>8.3} s");
-    println!("      (a)/(b) = {:.2}, loop alone {:.2}   (goal <= 1.3)", harness / bare, looped / bare);
+    println!("      (a)/(b) = {:.2}, loop alone {:.2}   (goal <= 1.3, the loop)", harness / bare, looped / bare);
 
-    line_bench(&fmu, sim_time / harness)?;
-
-    let python = a.python.or_else(|| Some(PathBuf::from(".venv/bin/python")).filter(|p| p.exists())).unwrap_or_else(|| PathBuf::from("python3"));
+    let python = python(&a.python);
     let dir = tempfile::tempdir().map_err(|e| Failure::run(e.to_string()))?;
     let csv = dir.path().join("track110.csv");
     record.write_csv(&csv).map_err(|e| Failure::run(e.to_string()))?;
     let td = 2.0 * 4.5 / SPEED;
-    match fmpy(&python, &fmu_path, &csv, td) {
-        Ok(c) => println!("  (c) fmpy simulate_fmu, same FMU and inputs:       {c:>8.3} s\n      (c)/(a) = {:.1}   (goal >= 30)", c / harness),
+    match scipy::lsim(&python, &csv, td, steps(), STEP, SPEED, &bench_parameters()) {
+        Ok(s) => println!("  (d) SciPy lsim (FOH), the same system and inputs:  {s:>8.3} s\n      (d)/(b) = {:.1}   (goal >= 15)", s / bare),
+        Err(e) => println!("  (d) SciPy lsim not measured: {e}"),
+    }
+    match fmpy(&python, &fmu_path, &csv, td, &outputs) {
+        Ok(c) => println!("  (c) fmpy simulate_fmu, same FMU, inputs, outputs:  {c:>8.3} s\n      (c)/(a) = {:.1}, against the loop alone {:.1}   (goal >= 30)", c / harness, c / looped),
         Err(e) => println!("  (c) fmpy not measured: {e}"),
+    }
+
+    line_bench(&fmu, sim_time / harness)?;
+    if a.instructions {
+        instructions::report(&fmu_path, a.steps.unwrap_or(20_000))?;
     }
     if a.studies {
         println!();
