@@ -17,6 +17,7 @@ pub(crate) mod balancing;
 pub mod curving;
 pub mod derived;
 pub mod inputs;
+mod kernels;
 pub mod network;
 pub mod outputs;
 pub mod params;

@@ -76,6 +76,18 @@ pub struct Outputs {
     pub tgamma: f64,
 }
 
+impl Outputs {
+    /// The sum of every value: finite exactly when (though not only when)
+    /// each value is finite, a cheap first check for masters of the outputs.
+    pub fn sum(&self) -> f64 {
+        let motion = |m: &BodyMotion| m.y + m.yaw + m.vy + m.yaw_rate + m.ay + m.yaw_acceleration;
+        let wheel = |w: &Wheel| w.creep_x + w.creep_y + w.creep_spin + w.fx + w.fy + w.tgamma;
+        let wheelset = |w: &Wheelset| motion(&w.motion) + wheel(&w.left) + wheel(&w.right) + w.suspension_force + w.suspension_moment + w.deflection + w.deflection_rate;
+        let point = |p: &PointMotion| p.y + p.vy;
+        wheelset(&self.wheelsets[0]) + wheelset(&self.wheelsets[1]) + motion(&self.carbody) + point(&self.carbody_front) + point(&self.carbody_rear) + self.tgamma
+    }
+}
+
 impl Vehicle {
     /// Outputs at state `x` with inputs `u` (accelerations need both).
     pub fn outputs(&self, x: &[f64], u: &Inputs) -> Outputs {
@@ -134,11 +146,18 @@ impl Vehicle {
         let rows = self.acceleration_rows();
         let track = u.as_array();
         let width = x.len() + track.len();
+        // By columns, zero entries skipped (as in crate::kernels): the same
+        // bits as the two sums per row below, which a row that comes out zero takes.
+        let (cx, cu) = self.acceleration_columns().split_at(x.len());
+        let (sx, su) = (column_sums(cx, x), column_sums(cu, &track));
         let mut qdd = [0.0; NQ];
         for (r, out) in qdd.iter_mut().enumerate() {
-            let row = &rows[r * width..(r + 1) * width];
-            let (rx, ru) = row.split_at(x.len());
-            *out = rx.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() + ru.iter().zip(&track).map(|(a, b)| a * b).sum::<f64>();
+            *out = sx[r] + su[r];
+            if *out == 0.0 {
+                let row = &rows[r * width..(r + 1) * width];
+                let (rx, ru) = row.split_at(x.len());
+                *out = rx.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() + ru.iter().zip(&track).map(|(a, b)| a * b).sum::<f64>();
+            }
         }
         if !u.ports.is_zero() {
             let ports = u.ports.as_array();
@@ -149,4 +168,19 @@ impl Vehicle {
         }
         qdd
     }
+}
+
+/// `Σ_j column_j z_j` for every row at once, from −0, skipping `z_j = 0`
+/// (the columns are finite: the vehicle refuses non-finite matrices).
+fn column_sums(columns: &[[f64; NQ]], z: &[f64]) -> [f64; NQ] {
+    let mut acc = [-0.0; NQ];
+    for (&zj, column) in z.iter().zip(columns) {
+        if zj == 0.0 {
+            continue;
+        }
+        for (a, c) in acc.iter_mut().zip(column) {
+            *a += c * zj;
+        }
+    }
+    acc
 }

@@ -25,6 +25,7 @@ use std::fmt;
 
 use nalgebra::DMatrix;
 
+use crate::kernels::{dot, Gram, Update};
 use crate::vehicle::{coord, Vehicle, NP, NQ, NU};
 
 /// Augmented-state size for the largest model (18 states + u + u̇).
@@ -64,11 +65,10 @@ impl fmt::Display for StepTooLong {
 pub struct Discretisation {
     h: f64,
     n: usize,
-    /// `[Φ | Γ0 | Γ1]`, row-major, `n × (n + 12)`.
-    update: Vec<f64>,
-    /// Upper triangle of `W`, row `i` holding `W_ii, 2 W_i,i+1, …, 2 W_i,m-1`.
-    gram: Vec<f64>,
-    gram_rows: Vec<usize>,
+    /// `[Φ | Γ0 | Γ1]`, `n × (n + 12)`.
+    update: Update,
+    /// `W`, from its packed upper triangle.
+    gram: Gram,
     /// Computed when a step first has a non-zero port.
     ports: Option<PortStep>,
 }
@@ -91,18 +91,14 @@ impl Discretisation {
         let m = n + 2 * NU;
         let (phi, w) = exponential_and_gram(vehicle.a(), vehicle.b(), h)?;
 
-        let mut update = Vec::with_capacity(n * m);
+        let mut rows = Vec::with_capacity(n * m);
         for i in 0..n {
-            update.extend(phi.row(i).iter());
+            rows.extend(phi.row(i).iter());
         }
-        let mut gram = Vec::with_capacity(m * (m + 1) / 2);
-        let mut gram_rows = Vec::with_capacity(m);
-        for i in 0..m {
-            gram_rows.push(gram.len());
-            gram.push(w[(i, i)]);
-            gram.extend((i + 1..m).map(|j| w[(i, j)] + w[(j, i)]));
-        }
-        Ok(Discretisation { h, n, update, gram, gram_rows, ports: None })
+        let update = Update::new(rows, n, m);
+        // Row i of the packed triangle: W_ii, 2 W_i,i+1, … (W is symmetric).
+        let gram = Gram::new(m, |i, j| if i == j { w[(i, i)] } else { w[(i, j)] + w[(j, i)] });
+        Ok(Discretisation { h, n, update, gram, ports: None })
     }
 
     /// The port part, computed on first use.
@@ -144,9 +140,9 @@ impl Discretisation {
         }
         let z = &z[..m];
 
-        let integral = gram_integral(&self.gram, &self.gram_rows, z);
+        let integral = gram_integral(&self.gram, z);
         let mut next = [0.0; MAX_AUGMENTED];
-        propagate(&self.update, full, z, &mut next[..n]);
+        propagate(&self.update, z, &mut next[..n]);
         if !(integral.is_finite() && next[..n].iter().all(|v| v.is_finite())) {
             return None;
         }
@@ -267,31 +263,18 @@ fn exponential_and_gram(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> Result<(D
     Ok((phi, w))
 }
 
-/// `zᵀ W z` from the packed upper triangle of `W` (kept apart so that profiles show it).
+/// `zᵀ W z` (kept apart so that profiles show it).
 #[inline(never)]
-fn gram_integral(gram: &[f64], gram_rows: &[usize], z: &[f64]) -> f64 {
-    let m = z.len();
-    let mut integral = 0.0;
-    for (i, zi) in z.iter().enumerate() {
-        let row = &gram[gram_rows[i]..gram_rows[i] + (m - i)];
-        integral += zi * dot(row, &z[i..]);
-    }
-    integral
+fn gram_integral(gram: &Gram, z: &[f64]) -> f64 {
+    gram.form(z)
 }
 
-/// `next = [Φ | Γ0 | Γ1] z` (rows of `width`, the first `z.len()` columns used).
+/// `next = [Φ | Γ0 | Γ1] z` (kept apart so that profiles show it).
 #[inline(never)]
-fn propagate(update: &[f64], width: usize, z: &[f64], next: &mut [f64]) {
-    let m = z.len();
-    for (i, xi) in next.iter_mut().enumerate() {
-        *xi = dot(&update[i * width..i * width + m], z);
-    }
+fn propagate(update: &Update, z: &[f64], next: &mut [f64]) {
+    update.apply(z, next)
 }
 
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(a, b)| a * b).sum()
-}
 
 /// `(e^{Fh}, ∫₀ʰ e^{Fᵀt} Q e^{Ft} dt)` from one exponential of the block matrix
 /// `[[−Fᵀ, Q], [0, F]] h` (its blocks are `e^{−Fᵀh}`, `e^{−Fᵀh} W` and `e^{Fh}`).

@@ -53,6 +53,8 @@ pub struct Vehicle {
     b_ports: DMatrix<f64>,
     /// Rows `NQ..2NQ` of `[A | B]`, row-major: `q̈` from `[x, u]` on the output hot path.
     acceleration_rows: Vec<f64>,
+    /// The same by columns (`n + NU` of them), for the vectorised sums.
+    acceleration_columns: Vec<[f64; NQ]>,
     /// Rows `NQ..2NQ` of `Bp`, row-major: the direct feedthrough of the ports into `q̈`.
     port_acceleration_rows: Vec<f64>,
 }
@@ -169,6 +171,8 @@ impl Vehicle {
         for r in NQ..2 * NQ {
             acceleration_rows.extend(a.row(r).iter().chain(b.row(r).iter()));
         }
+        let width = n + NU;
+        let acceleration_columns = (0..width).map(|j| std::array::from_fn(|r| acceleration_rows[r * width + j])).collect();
         if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
             return Err(AssemblyError("the parameters overflow the state-space matrices (a non-finite entry)".into()));
         }
@@ -187,6 +191,7 @@ impl Vehicle {
             b,
             b_ports,
             acceleration_rows,
+            acceleration_columns,
             port_acceleration_rows,
         })
     }
@@ -223,6 +228,10 @@ impl Vehicle {
     /// Rows `NQ..2NQ` of `[A | B]`, row-major.
     pub(crate) fn acceleration_rows(&self) -> &[f64] {
         &self.acceleration_rows
+    }
+    /// Rows `NQ..2NQ` of `[A | B]` by columns.
+    pub(crate) fn acceleration_columns(&self) -> &[[f64; NQ]] {
+        &self.acceleration_columns
     }
     /// Rows `NQ..2NQ` of `Bp`, row-major.
     pub(crate) fn port_acceleration_rows(&self) -> &[f64] {

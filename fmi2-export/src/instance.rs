@@ -16,6 +16,17 @@ pub struct Instance<M: Model> {
     table: SharedTable<M::Binding>,
     /// The `resources/` folder from `fmuResourceLocation`, if the host gave a usable one.
     resources: Option<std::path::PathBuf>,
+    /// Buffers the hot calls reuse, so that a step allocates nothing: the
+    /// inputs before a set (put back if the model refuses), the inputs at the
+    /// end of a step, the input derivatives of the step before.
+    spare: Spare,
+}
+
+#[derive(Default)]
+struct Spare {
+    inputs_before: Vec<f64>,
+    inputs_end: Vec<f64>,
+    slopes: Vec<f64>,
 }
 
 /// Relative tolerance for `currentCommunicationPoint` against the FMU's time.
@@ -28,7 +39,7 @@ impl<M: Model> Instance<M> {
         let signals = Signals::start(shared.variables());
         let model = M::new(shared.variables());
         drop(shared);
-        Instance { name, state: State::Instantiated, signals, model, table, resources: None }
+        Instance { name, state: State::Instantiated, signals, model, table, resources: None, spare: Spare::default() }
     }
 
     /// Tells the model (now and after every reset) where its resources are.
@@ -111,17 +122,22 @@ impl<M: Model> Instance<M> {
     pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
         let table = self.table.get();
         let mut changes = Vec::with_capacity(vrs.len());
-        let mut signals = self.signals.clone();
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = table.variable(vr, ty)?;
             self.check_set(v, value)?;
-            if let Some(slot) = table.input_slot(v) {
-                signals.inputs[slot] = value;
-            }
             changes.push((v, value));
         }
-        self.model.set(&changes, &signals)?;
-        self.signals = signals;
+        // The inputs as they will be, in place; put back if the model refuses.
+        self.spare.inputs_before.clone_from(&self.signals.inputs);
+        for (v, value) in &changes {
+            if let Some(slot) = table.input_slot(v) {
+                self.signals.inputs[slot] = *value;
+            }
+        }
+        if let Err(e) = self.model.set(&changes, &self.signals) {
+            std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_before);
+            return Err(e);
+        }
         Ok(())
     }
 
@@ -175,10 +191,10 @@ impl<M: Model> Instance<M> {
         if !table.description.can_interpolate_inputs {
             return Err("input derivatives are not supported (canInterpolateInputs = false)".into());
         }
-        let mut slopes = self.signals.slopes.clone().unwrap_or_else(|| vec![0.0; table.n_inputs()]);
+        // Checked completely first, then written in place.
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             let v = table.variable(vr, Type::Real)?;
-            let Some(slot) = table.input_slot(v) else {
+            if table.input_slot(v).is_none() {
                 return Err(format!("variable {} is not an input: only inputs take derivatives", v.name));
             };
             if order != 1 {
@@ -187,9 +203,19 @@ impl<M: Model> Instance<M> {
             if !value.is_finite() {
                 return Err(format!("derivative of {} = {value} is not allowed: it must be finite", v.name));
             }
+        }
+        let n = table.n_inputs();
+        let spare = &mut self.spare.slopes;
+        let slopes = self.signals.slopes.get_or_insert_with(|| {
+            let mut zeros = std::mem::take(spare);
+            zeros.clear();
+            zeros.resize(n, 0.0);
+            zeros
+        });
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let slot = table.variable(vr, Type::Real).ok().and_then(|v| table.input_slot(v)).expect("checked above");
             slopes[slot] = value;
         }
-        self.signals.slopes = Some(slopes);
         Ok(())
     }
 
@@ -224,10 +250,12 @@ impl<M: Model> Instance<M> {
         if !current.is_finite() || (current - time).abs() > tol {
             return Err(format!("currentCommunicationPoint = {current} is not the FMU's time {time}: it must equal the end of the previous step"));
         }
-        let inputs_end: Vec<f64> = match &self.signals.slopes {
-            Some(s) => self.signals.inputs.iter().zip(s).map(|(u, s)| u + h * s).collect(),
-            None => self.signals.inputs.clone(),
-        };
+        let mut inputs_end = std::mem::take(&mut self.spare.inputs_end);
+        inputs_end.clear();
+        match &self.signals.slopes {
+            Some(s) => inputs_end.extend(self.signals.inputs.iter().zip(s).map(|(u, s)| u + h * s)),
+            None => inputs_end.extend_from_slice(&self.signals.inputs),
+        }
         if let Some((i, _)) = inputs_end.iter().enumerate().find(|(_, u)| !u.is_finite()) {
             let table = self.table.get();
             let name = table.variables().iter().filter(|v| v.causality == Causality::Input).nth(i).map_or("?", |v| v.name.as_str());
@@ -235,9 +263,14 @@ impl<M: Model> Instance<M> {
         }
         // Continue from the master's time, so that its clock and ours never drift apart.
         let step = Step { t0: current, h, inputs: &self.signals.inputs, slopes: self.signals.slopes.as_deref(), inputs_end: &inputs_end };
-        self.model.do_step(&step)?;
-        self.signals.inputs = inputs_end;
-        self.signals.slopes = None;
+        if let Err(e) = self.model.do_step(&step) {
+            self.spare.inputs_end = inputs_end;
+            return Err(e);
+        }
+        self.spare.inputs_end = std::mem::replace(&mut self.signals.inputs, inputs_end);
+        if let Some(slopes) = self.signals.slopes.take() {
+            self.spare.slopes = slopes;
+        }
         self.signals.time = current + h;
         Ok(())
     }

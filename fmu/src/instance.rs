@@ -7,7 +7,7 @@
 use fmi2_export::{CallError, Causality, Model, Reader, Signals, State, Step, Success, Type, Variable, Writer};
 use model_description::{Binding, Calculated};
 use railvehicle::stability::{critical_speed, max_real_eigenvalue, NoEigenvalues, INSTABILITY_THRESHOLD};
-use railvehicle::{Inputs, Outputs, Parameters, Ports, Simulator, Vehicle, NP, NU, N_INPUTS};
+use railvehicle::{Inputs, Outputs, Parameters, Ports, Simulator, SimulatorState, Vehicle, NP, NU, N_INPUTS};
 
 use crate::delay::{DelayLine, Segment};
 use crate::snapshot::Saved;
@@ -24,6 +24,8 @@ pub struct VehicleInstance {
     critical: Option<Result<f64, NoEigenvalues>>,
     /// The Real inputs and outputs (binding, value reference), which must stay finite.
     signals: Vec<(Binding, u32)>,
+    /// The state before the step in progress, kept in one buffer (no allocation per step).
+    undo: SimulatorState,
 }
 
 /// The shell's inputs (table order) as the model's input vector:
@@ -61,20 +63,31 @@ impl VehicleInstance {
     /// The first input or output that is not finite with these signals. The
     /// FMU never reports success with one.
     pub(crate) fn first_non_finite_signal(&mut self, signals: &Signals) -> Option<(String, f64)> {
+        self.first_non_finite(&signals.inputs, signals.time)
+    }
+
+    /// [`Self::first_non_finite_signal`] for the inputs `inputs` at `time`.
+    fn first_non_finite(&mut self, inputs: &[f64], time: f64) -> Option<(String, f64)> {
+        // The usual answer, cheaply: a finite sum of every output and input means each is finite.
+        let ay_rms = self.sim.ay_rms();
+        let sum = self.outputs(inputs, time).sum() + ay_rms + inputs.iter().sum::<f64>();
+        if sum.is_finite() {
+            return None;
+        }
         let (vr, value) = (0..self.signals.len())
             .map(|k| {
                 let (binding, vr) = self.signals[k];
-                (vr, self.value(binding, "", signals).unwrap_or(f64::NAN))
+                (vr, self.value(binding, "", inputs, time).unwrap_or(f64::NAN))
             })
             .find(|(_, value)| !value.is_finite())?;
         // Rare: the names are looked up in a table built for the message (no static).
         Some((model_description::build_table()[vr as usize].name.clone(), value))
     }
 
-    fn value(&mut self, binding: Binding, name: &str, signals: &Signals) -> Result<f64, CallError> {
+    fn value(&mut self, binding: Binding, name: &str, inputs: &[f64], time: f64) -> Result<f64, CallError> {
         let calculated = |r: Result<f64, NoEigenvalues>| r.map_err(|e| format!("{name} cannot be computed: {e}"));
         Ok(match binding {
-            Binding::Input(j) => signals.inputs[j],
+            Binding::Input(j) => inputs[j],
             Binding::Parameter(p) => self.params.get(p),
             Binding::DelayRearInputs => f64::from(u8::from(self.delay_rear)),
             Binding::Calculated(c) => {
@@ -89,7 +102,7 @@ impl VehicleInstance {
                     Calculated::CriticalSpeed => calculated(self.critical_speed())?,
                 }
             }
-            Binding::Output(q) => match q.eval(self.outputs(signals)) {
+            Binding::Output(q) => match q.eval(self.outputs(inputs, time)) {
                 Some(v) => v,
                 None => self.sim.ay_rms(),
             },
@@ -98,10 +111,10 @@ impl VehicleInstance {
 
     /// The inputs the model sees now: the rear track from the delay line when
     /// the FMU delays (the ports are never delayed).
-    fn effective_inputs(&self, signals: &Signals) -> Inputs {
-        let mut u = vector(&signals.inputs);
+    fn effective_inputs(&self, inputs: &[f64], time: f64) -> Inputs {
+        let mut u = vector(inputs);
         if self.delay_rear {
-            let rear = self.delayed_front(&u, signals.time);
+            let rear = self.delayed_front(&u, time);
             u[3..NU].copy_from_slice(&rear);
         }
         Inputs::from_vector(u)
@@ -117,9 +130,10 @@ impl VehicleInstance {
         }
     }
 
-    fn outputs(&mut self, signals: &Signals) -> &Outputs {
+    /// Computed once for the inputs and time the shell hands over (until they change).
+    fn outputs(&mut self, inputs: &[f64], time: f64) -> &Outputs {
         if self.outputs.is_none() {
-            self.outputs = Some(self.sim.outputs(&self.effective_inputs(signals)));
+            self.outputs = Some(self.sim.outputs(&self.effective_inputs(inputs, time)));
         }
         self.outputs.as_ref().expect("computed above")
     }
@@ -138,8 +152,7 @@ impl VehicleInstance {
         self.invalidate();
         // The wear number is quadratic in the state: it overflows long before
         // the state does (an unstable vehicle, an astronomical input).
-        let end = Signals { start_time: t0, time: t0 + h, inputs: step.inputs_end.to_vec(), slopes: None };
-        match self.first_non_finite_signal(&end) {
+        match self.first_non_finite(step.inputs_end, t0 + h) {
             Some((name, value)) => Err(format!(
                 "the step from t = {t0} s to {} s would make {name} = {value}: the vehicle's motion grows beyond what the outputs can represent (an unstable vehicle, or inputs or a state far too large); the state is unchanged",
                 t0 + h
@@ -204,16 +217,28 @@ impl Model for VehicleInstance {
             .filter(|v| v.ty == Type::Real && matches!(v.causality, Causality::Input | Causality::Output))
             .map(|v| (v.binding, v.value_reference))
             .collect();
-        VehicleInstance { sim: Simulator::new(&params), params, delay_rear: false, history: DelayLine::default(), outputs: None, stability: None, critical: None, signals }
+        let sim = Simulator::new(&params);
+        let undo = sim.state().clone();
+        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), outputs: None, stability: None, critical: None, signals, undo }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
-        self.value(v.binding, &v.name, signals)
+        self.value(v.binding, &v.name, &signals.inputs, signals.time)
     }
 
     /// Parameters are checked together: each may be in range while the set
     /// gives no usable model (extreme masses, say).
     fn set(&mut self, changes: &[(&Variable<Binding>, f64)], signals: &Signals) -> Result<(), CallError> {
+        if changes.iter().all(|(v, _)| matches!(v.binding, Binding::Input(_))) {
+            // Inputs only, the master's call of every step: no vehicle to rebuild.
+            self.invalidate();
+            if let Some((name, value)) = self.first_non_finite_signal(signals) {
+                self.invalidate();
+                let set: Vec<String> = changes.iter().map(|(v, value)| format!("{} = {value:e}", v.name)).collect();
+                return Err(format!("{} would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)", set.join(", ")));
+            }
+            return Ok(());
+        }
         let mut params = self.params.clone();
         let mut params_changed = false;
         for (v, value) in changes {
@@ -281,11 +306,16 @@ impl Model for VehicleInstance {
 
     /// Advances exactly; a refused step changes nothing.
     fn do_step(&mut self, step: &Step) -> Result<(), CallError> {
-        let undo = (self.sim.state().clone(), self.history.clone());
+        let before = self.sim.state();
+        self.undo.x.clone_from(&before.x);
+        (self.undo.time, self.undo.ay_squared_integral) = (before.time, before.ay_squared_integral);
+        // The delay line changes only when the FMU delays (empty otherwise: no copy).
+        let history = self.delay_rear.then(|| self.history.clone());
         if let Err(e) = self.advance(step) {
-            let (state, history) = undo;
-            self.sim.restore(state).expect("the state before the step");
-            self.history = history;
+            self.sim.restore(self.undo.clone()).expect("the state before the step");
+            if let Some(history) = history {
+                self.history = history;
+            }
             self.invalidate();
             return Err(e);
         }
