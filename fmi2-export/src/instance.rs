@@ -172,11 +172,14 @@ impl<M: Model> Instance<M> {
     /// Gets values of one type; every reference is checked before any value is written.
     pub fn get(&mut self, ty: Type, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
         let table = self.table.get();
-        for &vr in vrs {
-            table.variable(vr, ty)?;
+        if !table.all_of_type(vrs, ty) {
+            for &vr in vrs {
+                table.variable(vr, ty)?;
+            }
         }
+        let variables = table.variables();
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let v = table.variable(vr, ty)?;
+            let v = &variables[vr as usize];
             *out = match table.input_slot(v) {
                 Some(slot) => self.signals.inputs[slot],
                 None => self.model.get(v, &self.signals)?,

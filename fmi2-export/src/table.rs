@@ -88,6 +88,13 @@ impl<B> Table<B> {
         self.input_slot.get(v.value_reference as usize).copied().flatten()
     }
 
+    /// Whether every value reference is known and of type `ty`: the cheap
+    /// check of every `fmi2Get…`/`fmi2Set…` (the errors come from [`Table::variable`]).
+    pub fn all_of_type(&self, vrs: &[u32], ty: Type) -> bool {
+        let vars = self.variables();
+        vrs.iter().all(|&vr| vars.get(vr as usize).is_some_and(|v| v.ty == ty))
+    }
+
     /// The variable behind `vr`, if it has type `ty`; the error names both.
     pub fn variable(&self, vr: u32, ty: Type) -> Result<&Variable<B>, String> {
         let vars = self.variables();

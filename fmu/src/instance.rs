@@ -223,6 +223,10 @@ impl Model for VehicleInstance {
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
+        // The master's every step: an output once the outputs are computed.
+        if let (Binding::Output(q), Some(outputs)) = (v.binding, &self.outputs) {
+            return Ok(q.eval(outputs).unwrap_or_else(|| self.sim.ay_rms()));
+        }
         self.value(v.binding, &v.name, &signals.inputs, signals.time)
     }
 
