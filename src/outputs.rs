@@ -77,6 +77,53 @@ pub struct Outputs {
 }
 
 impl Outputs {
+    /// Number of values in [`Outputs::to_array`].
+    pub const LEN: usize = 2 * 22 + 6 + 2 + 2 + 1;
+
+    /// Every value, in one fixed order (the inverse of [`Outputs::from_array`]):
+    /// a master that reads many outputs indexes this once per step.
+    pub fn to_array(&self) -> [f64; Outputs::LEN] {
+        let mut a = [0.0; Outputs::LEN];
+        let mut k = 0;
+        let mut put = |v: f64| {
+            a[k] = v;
+            k += 1;
+        };
+        let motion = |m: &BodyMotion, put: &mut dyn FnMut(f64)| [m.y, m.yaw, m.vy, m.yaw_rate, m.ay, m.yaw_acceleration].into_iter().for_each(put);
+        let wheel = |w: &Wheel, put: &mut dyn FnMut(f64)| [w.creep_x, w.creep_y, w.creep_spin, w.fx, w.fy, w.tgamma].into_iter().for_each(put);
+        for w in &self.wheelsets {
+            motion(&w.motion, &mut put);
+            wheel(&w.left, &mut put);
+            wheel(&w.right, &mut put);
+            [w.suspension_force, w.suspension_moment, w.deflection, w.deflection_rate].into_iter().for_each(&mut put);
+        }
+        motion(&self.carbody, &mut put);
+        [self.carbody_front.y, self.carbody_front.vy, self.carbody_rear.y, self.carbody_rear.vy, self.tgamma].into_iter().for_each(&mut put);
+        a
+    }
+
+    /// The outputs whose [`Outputs::to_array`] is `a`.
+    pub fn from_array(a: [f64; Outputs::LEN]) -> Outputs {
+        let mut values = a.into_iter();
+        let mut next = || values.next().expect("LEN values");
+        let motion = |next: &mut dyn FnMut() -> f64| BodyMotion { y: next(), yaw: next(), vy: next(), yaw_rate: next(), ay: next(), yaw_acceleration: next() };
+        let wheel = |next: &mut dyn FnMut() -> f64| Wheel { creep_x: next(), creep_y: next(), creep_spin: next(), fx: next(), fy: next(), tgamma: next() };
+        let wheelset = |next: &mut dyn FnMut() -> f64| Wheelset {
+            motion: motion(next),
+            left: wheel(next),
+            right: wheel(next),
+            suspension_force: next(),
+            suspension_moment: next(),
+            deflection: next(),
+            deflection_rate: next(),
+        };
+        let wheelsets = [wheelset(&mut next), wheelset(&mut next)];
+        let carbody = BodyMotion { y: next(), yaw: next(), vy: next(), yaw_rate: next(), ay: next(), yaw_acceleration: next() };
+        let carbody_front = PointMotion { y: next(), vy: next() };
+        let carbody_rear = PointMotion { y: next(), vy: next() };
+        Outputs { wheelsets, carbody, carbody_front, carbody_rear, tgamma: next() }
+    }
+
     /// The sum of every value: finite exactly when (though not only when)
     /// each value is finite, a cheap first check for masters of the outputs.
     pub fn sum(&self) -> f64 {
@@ -183,4 +230,18 @@ fn column_sums(columns: &[[f64; NQ]], z: &[f64]) -> [f64; NQ] {
         }
     }
     acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_array_form_holds_every_value_once() {
+        let a: [f64; Outputs::LEN] = std::array::from_fn(|k| k as f64);
+        let o = Outputs::from_array(a);
+        assert_eq!(o.to_array(), a);
+        assert_eq!((o.wheelsets[1].deflection_rate, o.carbody.ay, o.carbody_rear.vy, o.tgamma), (43.0, 48.0, 53.0, 54.0));
+        assert_eq!(o.sum(), (0..Outputs::LEN).sum::<usize>() as f64);
+    }
 }

@@ -19,6 +19,10 @@ pub struct VehicleInstance {
     pub(crate) history: DelayLine,
     /// For the inputs and time the shell last handed over.
     outputs: Option<Outputs>,
+    /// The same as an array (`Outputs::to_array`), read by value reference through `slots`.
+    flat: [f64; Outputs::LEN],
+    /// For each value reference of an output, its place in `flat`.
+    slots: Vec<Option<u16>>,
     /// Largest real eigenvalue part and critical speed, computed when asked.
     stability: Option<f64>,
     critical: Option<Result<f64, NoEigenvalues>>,
@@ -133,7 +137,9 @@ impl VehicleInstance {
     /// Computed once for the inputs and time the shell hands over (until they change).
     fn outputs(&mut self, inputs: &[f64], time: f64) -> &Outputs {
         if self.outputs.is_none() {
-            self.outputs = Some(self.sim.outputs(&self.effective_inputs(inputs, time)));
+            let outputs = self.sim.outputs(&self.effective_inputs(inputs, time));
+            self.flat = outputs.to_array();
+            self.outputs = Some(outputs);
         }
         self.outputs.as_ref().expect("computed above")
     }
@@ -219,13 +225,21 @@ impl Model for VehicleInstance {
             .collect();
         let sim = Simulator::new(&params);
         let undo = sim.state().clone();
-        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), outputs: None, stability: None, critical: None, signals, undo }
+        // Where each output is in the array form: the output read from outputs numbered by their place.
+        let numbered = Outputs::from_array(std::array::from_fn(|k| k as f64));
+        let mut slots = vec![None; variables.len()];
+        for v in variables {
+            if let Binding::Output(q) = v.binding {
+                slots[v.value_reference as usize] = q.eval(&numbered).map(|k| k as u16);
+            }
+        }
+        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), outputs: None, flat: [0.0; Outputs::LEN], slots, stability: None, critical: None, signals, undo }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
         // The master's every step: an output once the outputs are computed.
-        if let (Binding::Output(q), Some(outputs)) = (v.binding, &self.outputs) {
-            return Ok(q.eval(outputs).unwrap_or_else(|| self.sim.ay_rms()));
+        if let (Some(Some(k)), Some(_)) = (self.slots.get(v.value_reference as usize), &self.outputs) {
+            return Ok(self.flat[usize::from(*k)]);
         }
         self.value(v.binding, &v.name, &signals.inputs, signals.time)
     }
