@@ -174,3 +174,39 @@ pub fn report(fmu: &Path, steps: usize) -> Result<(), Failure> {
     );
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Profile;
+
+    /// A callgrind file as valgrind 3.19 writes it: compressed names, a
+    /// function split over two files (inlined code), calls with their inclusive cost.
+    const FILE: &str = "events: Ir
+fl=(1) a.rs
+fn=(1) outer
+5 10
+cfn=(2) inner
+calls=3 7
+6 300
+fi=(2) b.rs
+8 4
+fe=(1)
++1 1
+fn=(2)
+7 100
+cfn=(3) leaf
+calls=1 9
+7 200
+fn=(3)
+9 200
+";
+
+    #[test]
+    fn inclusive_costs_add_own_costs_and_calls_over_inlined_files() {
+        let p = Profile::parse(FILE);
+        assert_eq!(p.cost("outer"), 10 + 300 + 4 + 1);
+        assert_eq!(p.cost("inner"), 100 + 200);
+        assert_eq!(p.cost("leaf"), 200);
+        assert_eq!(p.cost("er"), p.cost("outer") + p.cost("inner"), "suffixes match every name ending so");
+    }
+}
