@@ -20,6 +20,7 @@ pub mod continuous;
 pub mod curving;
 pub mod derived;
 pub mod inputs;
+mod kernels;
 pub mod network;
 pub mod outputs;
 pub mod params;

@@ -76,6 +76,65 @@ pub struct Outputs {
     pub tgamma: f64,
 }
 
+impl Outputs {
+    /// Number of values in [`Outputs::to_array`].
+    pub const LEN: usize = 2 * 22 + 6 + 2 + 2 + 1;
+
+    /// Every value, in one fixed order (the inverse of [`Outputs::from_array`]):
+    /// a master that reads many outputs indexes this once per step.
+    pub fn to_array(&self) -> [f64; Outputs::LEN] {
+        let mut a = [0.0; Outputs::LEN];
+        let mut k = 0;
+        let mut put = |v: f64| {
+            a[k] = v;
+            k += 1;
+        };
+        let motion = |m: &BodyMotion, put: &mut dyn FnMut(f64)| [m.y, m.yaw, m.vy, m.yaw_rate, m.ay, m.yaw_acceleration].into_iter().for_each(put);
+        let wheel = |w: &Wheel, put: &mut dyn FnMut(f64)| [w.creep_x, w.creep_y, w.creep_spin, w.fx, w.fy, w.tgamma].into_iter().for_each(put);
+        for w in &self.wheelsets {
+            motion(&w.motion, &mut put);
+            wheel(&w.left, &mut put);
+            wheel(&w.right, &mut put);
+            [w.suspension_force, w.suspension_moment, w.deflection, w.deflection_rate].into_iter().for_each(&mut put);
+        }
+        motion(&self.carbody, &mut put);
+        [self.carbody_front.y, self.carbody_front.vy, self.carbody_rear.y, self.carbody_rear.vy, self.tgamma].into_iter().for_each(&mut put);
+        a
+    }
+
+    /// The outputs whose [`Outputs::to_array`] is `a`.
+    pub fn from_array(a: [f64; Outputs::LEN]) -> Outputs {
+        let mut values = a.into_iter();
+        let mut next = || values.next().expect("LEN values");
+        let motion = |next: &mut dyn FnMut() -> f64| BodyMotion { y: next(), yaw: next(), vy: next(), yaw_rate: next(), ay: next(), yaw_acceleration: next() };
+        let wheel = |next: &mut dyn FnMut() -> f64| Wheel { creep_x: next(), creep_y: next(), creep_spin: next(), fx: next(), fy: next(), tgamma: next() };
+        let wheelset = |next: &mut dyn FnMut() -> f64| Wheelset {
+            motion: motion(next),
+            left: wheel(next),
+            right: wheel(next),
+            suspension_force: next(),
+            suspension_moment: next(),
+            deflection: next(),
+            deflection_rate: next(),
+        };
+        let wheelsets = [wheelset(&mut next), wheelset(&mut next)];
+        let carbody = BodyMotion { y: next(), yaw: next(), vy: next(), yaw_rate: next(), ay: next(), yaw_acceleration: next() };
+        let carbody_front = PointMotion { y: next(), vy: next() };
+        let carbody_rear = PointMotion { y: next(), vy: next() };
+        Outputs { wheelsets, carbody, carbody_front, carbody_rear, tgamma: next() }
+    }
+
+    /// The sum of every value: finite exactly when (though not only when)
+    /// each value is finite, a cheap first check for masters of the outputs.
+    pub fn sum(&self) -> f64 {
+        let motion = |m: &BodyMotion| m.y + m.yaw + m.vy + m.yaw_rate + m.ay + m.yaw_acceleration;
+        let wheel = |w: &Wheel| w.creep_x + w.creep_y + w.creep_spin + w.fx + w.fy + w.tgamma;
+        let wheelset = |w: &Wheelset| motion(&w.motion) + wheel(&w.left) + wheel(&w.right) + w.suspension_force + w.suspension_moment + w.deflection + w.deflection_rate;
+        let point = |p: &PointMotion| p.y + p.vy;
+        wheelset(&self.wheelsets[0]) + wheelset(&self.wheelsets[1]) + motion(&self.carbody) + point(&self.carbody_front) + point(&self.carbody_rear) + self.tgamma
+    }
+}
+
 impl Vehicle {
     /// Outputs at state `x` with inputs `u` (accelerations need both).
     pub fn outputs(&self, x: &[f64], u: &Inputs) -> Outputs {
@@ -134,11 +193,18 @@ impl Vehicle {
         let rows = self.acceleration_rows();
         let track = u.as_array();
         let width = x.len() + track.len();
+        // By columns, zero entries skipped (as in crate::kernels): the same
+        // bits as the two sums per row below, which a row that comes out zero takes.
+        let (cx, cu) = self.acceleration_columns().split_at(x.len());
+        let (sx, su) = (column_sums(cx, x), column_sums(cu, &track));
         let mut qdd = [0.0; NQ];
         for (r, out) in qdd.iter_mut().enumerate() {
-            let row = &rows[r * width..(r + 1) * width];
-            let (rx, ru) = row.split_at(x.len());
-            *out = rx.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() + ru.iter().zip(&track).map(|(a, b)| a * b).sum::<f64>();
+            *out = sx[r] + su[r];
+            if *out == 0.0 {
+                let row = &rows[r * width..(r + 1) * width];
+                let (rx, ru) = row.split_at(x.len());
+                *out = rx.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() + ru.iter().zip(&track).map(|(a, b)| a * b).sum::<f64>();
+            }
         }
         if !u.ports.is_zero() {
             let ports = u.ports.as_array();
@@ -148,5 +214,34 @@ impl Vehicle {
             }
         }
         qdd
+    }
+}
+
+/// `Σ_j column_j z_j` for every row at once, from −0, skipping `z_j = 0`
+/// (the columns are finite: the vehicle refuses non-finite matrices).
+fn column_sums(columns: &[[f64; NQ]], z: &[f64]) -> [f64; NQ] {
+    let mut acc = [-0.0; NQ];
+    for (&zj, column) in z.iter().zip(columns) {
+        if zj == 0.0 {
+            continue;
+        }
+        for (a, c) in acc.iter_mut().zip(column) {
+            *a += c * zj;
+        }
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_array_form_holds_every_value_once() {
+        let a: [f64; Outputs::LEN] = std::array::from_fn(|k| k as f64);
+        let o = Outputs::from_array(a);
+        assert_eq!(o.to_array(), a);
+        assert_eq!((o.wheelsets[1].deflection_rate, o.carbody.ay, o.carbody_rear.vy, o.tgamma), (43.0, 48.0, 53.0, 54.0));
+        assert_eq!(o.sum(), (0..Outputs::LEN).sum::<usize>() as f64);
     }
 }
