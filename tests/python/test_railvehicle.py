@@ -222,7 +222,7 @@ RANGES = rv.parameters()
 
 
 @pytest.mark.parametrize("name, value", [("Ky", -1.0), ("lateralLayout", 7), ("lateralLayout", 2.5), ("V", 0.0), ("mw", math.inf),
-                                         ("nu", 0.5), ("csy", math.nan), ("Ac", -math.inf)])
+                                         ("nu", math.nextafter(0.5, 1.0)), ("csy", math.nan), ("Ac", -math.inf)])
 def test_a_value_out_of_range_names_the_parameter_and_its_range(name, value):
     with pytest.raises(rv.ParameterError) as e:
         rv.Vehicle(**{name: value})
