@@ -4,8 +4,9 @@
 //! stable at 31 m/s but unstable near 6 m/s).
 //!
 //! The speeds are a grid from `from` to `to` (both included) at most `step`
-//! apart; the constraint is imposed as a barrier (an infeasible vehicle has
-//! cost `+∞`), which the search already handles as it does unstable ones.
+//! apart; the constraint is imposed as a penalty ranked by the damping ratio
+//! missing (`search::PENALTY`), so a search that starts infeasible (5 % from
+//! 5 m/s is, for the default vehicle) first finds a feasible vehicle.
 
 use std::fmt;
 

@@ -14,7 +14,7 @@ use railvehicle::stability::{max_real_eigenvalue, INSTABILITY_THRESHOLD};
 use railvehicle::{LateralLayout, LongitudinalLayout, Param, Parameters, Vehicle};
 
 use super::constraint::StabilityConstraint;
-use super::search::{minimise, SearchOptions};
+use super::search::{minimise, SearchOptions, PENALTY};
 use super::space::{Scale, SearchSpace, SpaceError};
 
 /// How candidates are screened for stability before the objective sees them.
@@ -38,8 +38,8 @@ pub struct OptimiseOptions {
     pub starts: Vec<Parameters>,
     /// Worker threads of [`optimise_all`] (`None`: all available cores).
     pub threads: Option<usize>,
-    /// Candidates must also be stable over this speed range (a barrier:
-    /// cost `+∞` otherwise, checked before the objective). Not applied to
+    /// Candidates must also be stable over this speed range (a penalty by
+    /// the damping missing otherwise, checked before the objective). Not applied to
     /// the baseline of a table, which is the paper's vehicle as it is.
     pub stability: Option<StabilityConstraint>,
     /// Candidates must also keep the steady mean Tγ [N] in the paper's curve
@@ -137,6 +137,25 @@ pub fn screened_cost(p: &Parameters, screen: Screen, objective: &impl Fn(&Parame
     }
 }
 
+/// How far `p` is from meeting the constraints of `options` (0: it meets
+/// them): the damping ratio missing and the relative Tγ excess, summed; a
+/// vehicle whose margin cannot be computed counts as 1.
+fn violation(p: &Parameters, options: &OptimiseOptions) -> f64 {
+    let stability = options.stability.as_ref().map_or(0.0, |c| match c.margin(p) {
+        Some(m) => (c.min_damping - m.damping).max(0.0),
+        None => 1.0,
+    });
+    let tgamma = options.max_tgamma.map_or(0.0, |limit| {
+        let t = crate::reproduce::steady_tgamma(p);
+        if t.is_nan() {
+            1.0
+        } else {
+            ((t - limit) / limit).max(0.0)
+        }
+    });
+    stability + tgamma
+}
+
 /// Minimises `objective` over `space`, starting from the base vehicle's own
 /// values (so that the result is never worse than it) and `options.starts`.
 pub fn optimise(
@@ -147,18 +166,17 @@ pub fn optimise(
     let start = Instant::now();
     let mut starts = vec![space.coordinates(space.base())];
     starts.extend(options.starts.iter().map(|p| space.coordinates(p)));
-    let feasible = |p: &Parameters| {
-        options.max_tgamma.map_or(true, |limit| crate::reproduce::steady_tgamma(p) <= limit)
-            && options.stability.as_ref().map_or(true, |c| c.holds(p))
-    };
     let cost = |t: &[f64]| match space.parameters(t) {
-        Ok(p) if feasible(&p) => screened_cost(&p, options.screen, objective),
+        Ok(p) => match violation(&p, options) {
+            v if v > 0.0 => PENALTY * (1.0 + v),
+            _ => screened_cost(&p, options.screen, objective),
+        },
         _ => f64::INFINITY,
     };
     let m = minimise(space.len(), &starts, &options.search, cost);
     let base = space.base();
     let (lateral, longitudinal) = (base.lateral_layout(), base.longitudinal_layout());
-    if !m.cost.is_finite() {
+    if m.cost >= PENALTY {
         return Err(StudyError::NoFeasibleVehicle { lateral, longitudinal, evaluations: m.evaluations });
     }
     let params = space.parameters(&m.x).map_err(|e| StudyError::Space(SpaceError::Value(e)))?;

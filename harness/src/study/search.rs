@@ -31,6 +31,12 @@ use std::collections::HashMap;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// Costs at or above this mark a point that breaks a constraint, ranked by
+/// how far (`PENALTY · (1 + violation)`): a search that starts infeasible
+/// descends into the feasible region first (a feasibility phase for free),
+/// and any feasible cost, however large, beats any infeasible one.
+pub const PENALTY: f64 = 1e100;
+
 /// How hard to search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchOptions {
@@ -53,12 +59,15 @@ pub struct SearchOptions {
 }
 
 impl Default for SearchOptions {
-    /// Thorough: for cheap costs (the spectral J5, ~0.2 ms), 2,000–30,000
-    /// evaluations per layout; parameters resolved to ~0.1 %.
+    /// Thorough: for cheap costs (the spectral J5, ~0.2 ms), 2,000–35,000
+    /// evaluations per layout; parameters resolved to ~0.1 %. 200 samples
+    /// per dimension, not 100: with 100, one seed in eight stopped 0.7 %
+    /// above the best Ly6/Lx2 optimum at Kx = 3.5e6 on track110 (a basin
+    /// no sample represented).
     fn default() -> Self {
         SearchOptions {
             seed: 1,
-            samples_per_dim: 100,
+            samples_per_dim: 200,
             explore_starts: 30,
             coarse_mesh: 1.0 / 64.0,
             refine_starts: 2,
@@ -94,7 +103,7 @@ pub struct Minimum {
     pub cost: f64,
     /// Distinct points evaluated.
     pub evaluations: usize,
-    /// Evaluations whose cost was `+∞` or NaN.
+    /// Evaluations whose cost was `+∞`, NaN or a [`PENALTY`].
     pub infeasible: usize,
     /// Whether the refinements reached `min_mesh` (rather than the budget).
     pub converged: bool,
@@ -117,7 +126,7 @@ impl<F: FnMut(&[f64]) -> f64> Memo<F> {
         let c = (self.cost)(x);
         // NaN and −∞ are as useless as +∞ to a minimiser.
         let c = if c.is_nan() || c == f64::NEG_INFINITY { f64::INFINITY } else { c };
-        if c == f64::INFINITY {
+        if c >= PENALTY {
             self.infeasible += 1;
         }
         self.seen.insert(key, c);
