@@ -329,7 +329,7 @@ fn values_text(values: &[(String, Option<f64>)]) -> String {
 
 pub fn reproduce(a: ReproduceArgs) -> Result<(), Failure> {
     prepare_dir(&a.out)?;
-    let options = Options { quick: a.quick, tracks: STAND_INS.iter().collect(), cache: Some(a.out.join("cache")), tradeoffs: true };
+    let options = Options { quick: a.quick, tracks: STAND_INS.iter().collect(), cache: Some(a.out.join("cache")), tradeoffs: true, stable_tables: true };
     let mut r = run_reproduction(&options)?;
     // The spectral J5 against a time-domain FMU run on the stand-in record.
     let fmu_path = a.fmu.unwrap_or_else(default_fmu);
@@ -367,7 +367,7 @@ pub fn sweep(c: SweepCommand) -> Result<(), Failure> {
     };
     let track = standin(&args.track)?;
     prepare_dir(&args.out)?;
-    let options = Options { quick: args.quick, tracks: vec![track], cache: Some(args.out.join("cache")), tradeoffs: !speed_only };
+    let options = Options { quick: args.quick, tracks: vec![track], cache: Some(args.out.join("cache")), tradeoffs: !speed_only, stable_tables: false };
     let r = run_reproduction(&options)?;
     let t = &r.tracks[0];
     if speed_only {

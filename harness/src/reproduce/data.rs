@@ -19,6 +19,22 @@ pub struct LayoutResult {
     pub values: Vec<(String, Option<f64>)>,
     pub evaluations: usize,
     pub seconds: f64,
+    /// The speed windows `[from, to]` [m/s] in which this optimum is stable,
+    /// within [`super::STABILITY_SCAN`].
+    #[serde(default)]
+    pub stable_speeds: Vec<(f64, f64)>,
+    /// With a stability constraint: its least damping ratio over the
+    /// constraint's speeds, and whether the constraint binds.
+    #[serde(default)]
+    pub constraint: Option<ConstraintState>,
+}
+
+/// How a constrained optimum stands against its constraint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ConstraintState {
+    pub least_damping_ratio: f64,
+    pub at_speed: f64,
+    pub binds: bool,
 }
 
 /// J5 against speed for one optimised layout (Fig. 5).
@@ -39,6 +55,9 @@ pub struct TradeoffPoint {
     /// Steady mean Tγ in the paper's curve [N].
     pub tgamma: f64,
     pub values: Vec<(String, Option<f64>)>,
+    /// Stable speed windows [m/s] within [`super::STABILITY_SCAN`].
+    #[serde(default)]
+    pub stable_speeds: Vec<(f64, f64)>,
 }
 
 /// Tγ against optimised J5 as Kx varies, for one layout pair and creep level.
@@ -62,6 +81,10 @@ pub struct TrackStudy {
     pub paper_j5: f64,
     /// Tables 2–3: all six lateral layouts with Lx1 at Kx = 1e6.
     pub table: Vec<LayoutResult>,
+    /// The same, re-optimised to be stable at every speed of
+    /// [`super::SERVICE_SPEEDS`] (empty when not run).
+    #[serde(default)]
+    pub stable_table: Vec<LayoutResult>,
     pub speed_sweep: Vec<SpeedCurve>,
     pub tradeoffs: Vec<TradeoffCurve>,
     /// Spectral J5 against the time-domain FMU run on a synthesised record,

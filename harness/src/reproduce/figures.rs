@@ -794,6 +794,8 @@ pub(crate) mod tests {
                 values: values(ly),
                 evaluations: 400,
                 seconds: 1.5,
+                stable_speeds: vec![(1.0, 48.5)],
+                constraint: None,
             })
             .collect();
         let speed_sweep = LAYOUTS
@@ -832,6 +834,7 @@ pub(crate) mod tests {
                         j5: scale * gain * 0.13 / (kx / 1e6).powf(0.25),
                         tgamma: 3.2 * (kx / 1e6).powi(2) * if creep < 1.0 { 1.6 } else { 1.0 },
                         values: vec![("csy".into(), Some(1.5e4))],
+                        stable_speeds: vec![(1.0, 60.0)],
                     })
                     .collect(),
             })
@@ -840,6 +843,7 @@ pub(crate) mod tests {
             track: name.into(),
             spectrum: "Erri { a: 4.18e-7 }".into(),
             paper_j5: 0.13 * scale,
+            stable_table: Vec::new(),
             table,
             speed_sweep,
             tradeoffs,

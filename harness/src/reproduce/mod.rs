@@ -17,15 +17,25 @@ use railvehicle::{Inputs, LateralLayout, LongitudinalLayout, Param, Parameters, 
 use serde::{Deserialize, Serialize};
 
 use crate::run::{write_json, WriteError};
-use crate::study::{optimise_all, OptimiseOptions, Screen, SearchOptions, SearchSpace, SpectralJ5, StudyError};
+use crate::analysis::boundaries::{stability_map, SpeedRange};
+use crate::study::{optimise_all, OptimiseOptions, Screen, SearchOptions, SearchSpace, SpectralJ5, StabilityConstraint, StudyError};
 use crate::track::StandIn;
 
-pub use data::{LayoutResult, Reproduction, SpeedCurve, TrackStudy, TradeoffCurve, TradeoffPoint};
+pub use data::{ConstraintState, LayoutResult, Reproduction, SpeedCurve, TrackStudy, TradeoffCurve, TradeoffPoint};
 
 /// The paper's operating speed [m/s] and curve (R = 1000 m, cant π/30).
 pub const OPERATING_SPEED: f64 = 31.0;
 pub const CURVE_RADIUS: f64 = 1000.0;
 pub const CURVE_CANT: f64 = std::f64::consts::PI / 30.0;
+
+/// The speeds over which every optimum's stable windows are reported [m/s].
+pub const STABILITY_SCAN: SpeedRange = SpeedRange { from: 1.0, to: 60.0, step: 0.25 };
+
+/// The service speeds of the second set of tables: stable at every one [m/s].
+pub const SERVICE_SPEEDS: (f64, f64) = (5.0, 45.0);
+
+/// A stability constraint binds when the least damping ratio is within this of its limit.
+const BINDING_TOLERANCE: f64 = 2e-3;
 
 /// The layout pairs and creep levels of Figs. 8–11.
 pub const TRADEOFF_CURVES: [(LateralLayout, LongitudinalLayout, f64); 9] = [
@@ -50,6 +60,9 @@ pub struct Options {
     /// The yaw-stiffness trade-offs (most of the work); the tables and the
     /// speed sweep are always computed.
     pub tradeoffs: bool,
+    /// The second set of tables, re-optimised to be stable at every speed
+    /// of [`SERVICE_SPEEDS`].
+    pub stable_tables: bool,
 }
 
 impl Options {
@@ -81,6 +94,19 @@ impl Options {
         let search = if self.quick { SearchOptions::quick() } else { SearchOptions::default() };
         OptimiseOptions { search, screen: Screen::ByObjective, ..OptimiseOptions::default() }
     }
+
+    /// The constraint of the second set of tables: stable (damping ratio
+    /// ≥ 0) on a grid over [`SERVICE_SPEEDS`], 0.5 m/s apart (quick: 2.5 m/s).
+    pub fn service_constraint(&self) -> StabilityConstraint {
+        let step = if self.quick { 2.5 } else { 0.5 };
+        StabilityConstraint::new(SERVICE_SPEEDS.0, SERVICE_SPEEDS.1, step, 0.0).expect("a valid range")
+    }
+}
+
+/// The stable windows of `p` within [`STABILITY_SCAN`] (empty if its
+/// eigenvalues cannot be computed somewhere in the scan).
+pub fn stable_speeds(p: &Parameters) -> Vec<(f64, f64)> {
+    stability_map(p, STABILITY_SCAN).map_or_else(|_| Vec::new(), |m| m.windows.iter().filter(|w| w.stable).map(|w| (w.from, w.to)).collect())
 }
 
 /// Why a reproduction stopped.
@@ -178,16 +204,62 @@ fn optimum_params(job: &Job, c: &Cached) -> Parameters {
     p
 }
 
-fn job(base: &Parameters, lateral: LateralLayout, longitudinal: LongitudinalLayout, track: &StandIn, options: &Options) -> Result<Job, ReproduceError> {
+fn job(base: &Parameters, lateral: LateralLayout, longitudinal: LongitudinalLayout, track: &StandIn, search: &OptimiseOptions) -> Result<Job, ReproduceError> {
     let space = SearchSpace::for_layouts(base, lateral, longitudinal).map_err(|e| ReproduceError::Study(StudyError::Space(e)))?;
-    let text = format!("{}|{:?}|{:?}|{:?}|{:?}|{}", track.name, track.spectrum, space.base(), space.dims(), options.search(), env!("CARGO_PKG_VERSION"));
-    Ok(Job { space, key: format!("{}-{lateral}-{longitudinal}-{:016x}", track.name, fnv1a(&text)) })
+    let text = format!("{}|{:?}|{:?}|{:?}|{:?}|{}", track.name, track.spectrum, space.base(), space.dims(), search, env!("CARGO_PKG_VERSION"));
+    let kind = if search.stability.is_some() { "-stable" } else { "" };
+    Ok(Job { space, key: format!("{}-{lateral}-{longitudinal}{kind}-{:016x}", track.name, fnv1a(&text)) })
+}
+
+/// The six layouts with Lx1 at the base's Kx, optimised under `search`
+/// (with its constraint, if any): the table's rows and the optimised vehicles.
+#[allow(clippy::too_many_arguments)]
+fn layout_rows(
+    base: &Parameters,
+    track: &StandIn,
+    search: &OptimiseOptions,
+    baseline_j5: f64,
+    cost: &(dyn Fn(&Parameters) -> f64 + Sync),
+    options: &Options,
+    done: &AtomicUsize,
+    on_done: &(dyn Fn(usize) + Sync),
+    infeasible: &mut Vec<String>,
+) -> Result<(Vec<LayoutResult>, Vec<(LateralLayout, Parameters)>), ReproduceError> {
+    let jobs = LateralLayout::ALL.iter().map(|&ly| job(base, ly, LongitudinalLayout::Lx1, track, search)).collect::<Result<Vec<_>, _>>()?;
+    let cached = run_jobs(&jobs, cost, search, options.cache.as_deref(), done, on_done)?;
+    let mut table = Vec::new();
+    let mut optima = Vec::new();
+    for ((j, c), ly) in jobs.iter().zip(&cached).zip(LateralLayout::ALL) {
+        let Some(j5) = c.j5 else {
+            let why = if search.stability.is_some() { "no candidate stable at every service speed" } else { "no stable candidate" };
+            infeasible.push(format!("{ly} with Lx1 at Kx = 1e6 N/m: {why} in {} evaluations", c.evaluations));
+            continue;
+        };
+        let p = optimum_params(j, c);
+        let constraint = search.stability.as_ref().and_then(|k| {
+            k.margin(&p).map(|m| ConstraintState { least_damping_ratio: m.damping, at_speed: m.speed, binds: m.damping - k.min_damping <= BINDING_TOLERANCE })
+        });
+        table.push(LayoutResult {
+            lateral: ly.to_string(),
+            longitudinal: "Lx1".into(),
+            j5,
+            reduction_percent: 100.0 * (1.0 - j5 / baseline_j5),
+            values: c.values.clone(),
+            evaluations: c.evaluations,
+            seconds: c.seconds,
+            stable_speeds: stable_speeds(&p),
+            constraint,
+        });
+        optima.push((ly, p));
+    }
+    Ok((table, optima))
 }
 
 /// How many optimisations a reproduction runs (for progress).
 pub fn total_jobs(options: &Options) -> usize {
     let sweeps = if options.tradeoffs { TRADEOFF_CURVES.len() * options.kx_values().len() } else { 0 };
-    options.tracks.len() * (LateralLayout::ALL.len() + sweeps)
+    let stable = if options.stable_tables { LateralLayout::ALL.len() } else { 0 };
+    options.tracks.len() * (LateralLayout::ALL.len() + stable + sweeps)
 }
 
 /// Everything, for every track; `progress(done, total)` counts optimisations.
@@ -206,29 +278,18 @@ pub fn reproduce(options: &Options, progress: &(dyn Fn(usize, usize) + Sync)) ->
         let objective = SpectralJ5::new(track.spectrum);
         let cost = |p: &Parameters| objective.cost(p);
         let baseline_j5 = objective.cost(&base);
+        let mut infeasible = Vec::new();
 
         // Tables 2–3: all six lateral layouts, Lx1, Kx = 1e6.
-        let jobs = LateralLayout::ALL.iter().map(|&ly| job(&base, ly, LongitudinalLayout::Lx1, track, options)).collect::<Result<Vec<_>, _>>()?;
-        let cached = run_jobs(&jobs, &cost, &search, options.cache.as_deref(), &done, &on_done)?;
-        let mut infeasible = Vec::new();
-        let mut table = Vec::new();
-        let mut optima = Vec::new();
-        for ((j, c), ly) in jobs.iter().zip(&cached).zip(LateralLayout::ALL) {
-            let Some(j5) = c.j5 else {
-                infeasible.push(format!("{ly} with Lx1 at Kx = 1e6 N/m: no stable candidate in {} evaluations", c.evaluations));
-                continue;
-            };
-            table.push(LayoutResult {
-                lateral: ly.to_string(),
-                longitudinal: "Lx1".into(),
-                j5,
-                reduction_percent: 100.0 * (1.0 - j5 / baseline_j5),
-                values: c.values.clone(),
-                evaluations: c.evaluations,
-                seconds: c.seconds,
-            });
-            optima.push((ly, optimum_params(j, c)));
-        }
+        let (table, optima) = layout_rows(&base, track, &search, baseline_j5, &cost, options, &done, &on_done, &mut infeasible)?;
+
+        // The same, stable at every service speed.
+        let stable_table = if options.stable_tables {
+            let constrained = OptimiseOptions { stability: Some(options.service_constraint()), ..search.clone() };
+            layout_rows(&base, track, &constrained, baseline_j5, &cost, options, &done, &on_done, &mut infeasible)?.0
+        } else {
+            Vec::new()
+        };
 
         // Fig. 5: each optimised layout across speed.
         let speeds = options.speeds();
@@ -253,7 +314,7 @@ pub fn reproduce(options: &Options, progress: &(dyn Fn(usize, usize) + Sync)) ->
         for &(ly, lx, creep) in curves {
             for &kx in &kxs {
                 let b = base.clone().with(Param::Kx, kx).and_then(|p| p.with(Param::CreepFactor, creep)).expect("valid sweep values");
-                sweep_jobs.push(job(&b, ly, lx, track, options)?);
+                sweep_jobs.push(job(&b, ly, lx, track, &search)?);
             }
         }
         let sweep = run_jobs(&sweep_jobs, &cost, &search, options.cache.as_deref(), &done, &on_done)?;
@@ -263,7 +324,10 @@ pub fn reproduce(options: &Options, progress: &(dyn Fn(usize, usize) + Sync)) ->
             for (i, &kx) in kxs.iter().enumerate() {
                 let (j, c) = (&sweep_jobs[k * kxs.len() + i], &sweep[k * kxs.len() + i]);
                 match c.j5 {
-                    Some(j5) => points.push(TradeoffPoint { kx, j5, tgamma: steady_tgamma(&optimum_params(j, c)), values: c.values.clone() }),
+                    Some(j5) => {
+                        let p = optimum_params(j, c);
+                        points.push(TradeoffPoint { kx, j5, tgamma: steady_tgamma(&p), values: c.values.clone(), stable_speeds: stable_speeds(&p) })
+                    }
                     None => infeasible.push(format!("{ly} with {lx}, creep factor {creep}, Kx = {kx:e} N/m: no stable candidate in {} evaluations", c.evaluations)),
                 }
             }
@@ -275,6 +339,7 @@ pub fn reproduce(options: &Options, progress: &(dyn Fn(usize, usize) + Sync)) ->
             spectrum: track.spectrum.to_string(),
             paper_j5: track.paper_j5,
             table,
+            stable_table,
             speed_sweep,
             tradeoffs,
             cross_check: None,

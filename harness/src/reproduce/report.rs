@@ -228,6 +228,61 @@ fn write_run(s: &mut String, r: &Reproduction) {
     let _ = writeln!(s);
 }
 
+/// Stable windows as `1–5.62, 7.1–60`; `none` when the optimum is never stable in the scan.
+fn windows_text(windows: &[(f64, f64)]) -> String {
+    if windows.is_empty() {
+        return "none".into();
+    }
+    let speed = |v: f64| {
+        let r = (v * 100.0).round() / 100.0;
+        if r == r.round() {
+            format!("{r:.0}")
+        } else {
+            format!("{r}")
+        }
+    };
+    windows.iter().map(|&(a, b)| format!("{}–{}", speed(a), speed(b))).collect::<Vec<_>>().join(", ")
+}
+
+/// The second set of tables: re-optimised to be stable at every service speed.
+fn write_stable_table(s: &mut String, t: &TrackStudy) {
+    if t.stable_table.is_empty() {
+        return;
+    }
+    let title = track_title(&t.track);
+    let (lo, hi) = super::SERVICE_SPEEDS;
+    let _ = writeln!(s, "## {title}: optimised layouts that are stable from {lo} to {hi} m/s
+");
+    let _ = writeln!(
+        s,
+        "The paper optimises at V_op only, and some of its optima are unstable at other speeds they would run at (the column \"stable at\" above). Here each layout is re-optimised for J5 at V_op with the constraint that every mode be damped (damping ratio ≥ 0) at every speed of a grid from {lo} to {hi} m/s: what the paper's percentages become when a design must be stable at every speed it runs at. \"binds\": the optimum sits on the constraint (least damping ratio within 2e-3 of 0).
+"
+    );
+    let _ = writeln!(s, "| layout | J5 at V_op only [m/s²] | reduction [%] | J5 stable {lo}–{hi} m/s [m/s²] | reduction [%] | cost of stability [%] | least damping ratio (at m/s) | constraint | parameters (N/m, N·s/m, kg) | stable at [m/s] |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for row in &t.stable_table {
+        let free = table_row(t, &row.lateral);
+        let (fj5, fred, cost) = match free {
+            Some(f) => (j5_text(f.j5), format!("{:.1}", f.reduction_percent), signed(100.0 * (row.j5 / f.j5 - 1.0), 2)),
+            None => ("–".into(), "–".into(), "–".into()),
+        };
+        let (least, binds) = match row.constraint {
+            Some(c) => (format!("{:.4} ({})", c.least_damping_ratio, c.at_speed), if c.binds { "binds" } else { "inactive" }),
+            None => ("–".into(), "–"),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {fj5} | {fred} | {} | {:.1} | {cost} | {least} | {binds} | {} | {} |",
+            row.lateral,
+            j5_text(row.j5),
+            row.reduction_percent,
+            values_text(&row.values),
+            windows_text(&row.stable_speeds)
+        );
+    }
+    let _ = writeln!(s);
+}
+
 fn write_table(s: &mut String, t: &TrackStudy) {
     let title = track_title(&t.track);
     let paper = paper_table(&t.track);
@@ -248,8 +303,8 @@ fn write_table(s: &mut String, t: &TrackStudy) {
         "Each layout with Lx1 at Kx = 1e6 N/m and V = V_op, Ky fixed, its other parameters optimised (non-negative, series elements up to rigid). \
 Reductions are against the default Ly1 vehicle (Table 1's values); Δ is ours − paper.\n"
     );
-    let _ = writeln!(s, "| layout | J5 ours [m/s²] | J5 paper [m/s²] | ΔJ5 [m/s²] | reduction ours [%] | reduction paper [%] | Δ [points] | parameters ours (N/m, N·s/m, kg) | evaluations | time [s] |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| layout | J5 ours [m/s²] | J5 paper [m/s²] | ΔJ5 [m/s²] | reduction ours [%] | reduction paper [%] | Δ [points] | parameters ours (N/m, N·s/m, kg) | stable at [m/s] | evaluations | time [s] |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
     for row in &t.table {
         let name = if row.longitudinal == "Lx1" { row.lateral.clone() } else { format!("{}/{}", row.lateral, row.longitudinal) };
         let p = paper.and_then(|(_, rows)| rows.iter().find(|p| p.lateral == row.lateral && row.longitudinal == "Lx1"));
@@ -263,10 +318,11 @@ Reductions are against the default Ly1 vehicle (Table 1's values); Δ is ours �
         };
         let _ = writeln!(
             s,
-            "| {name} | {} | {pj5} | {dj5} | {:.1} | {pred} | {dred} | {} | {} | {:.1} |",
+            "| {name} | {} | {pj5} | {dj5} | {:.1} | {pred} | {dred} | {} | {} | {} | {:.1} |",
             j5_text(row.j5),
             row.reduction_percent,
             values_text(&row.values),
+            windows_text(&row.stable_speeds),
             row.evaluations,
             row.seconds
         );
@@ -412,10 +468,10 @@ in the paper's curve (R = 1000 m, cant π/30).\n"
     );
     for c in &t.tradeoffs {
         let _ = writeln!(s, "### {title}: {}\n", curve_title(c));
-        let _ = writeln!(s, "| Kx [N/m] | J5 [m/s²] | Tγ [N] | parameters (N/m, N·s/m, kg) |");
-        let _ = writeln!(s, "|---|---|---|---|");
+        let _ = writeln!(s, "| Kx [N/m] | J5 [m/s²] | Tγ [N] | parameters (N/m, N·s/m, kg) | stable at [m/s] |");
+        let _ = writeln!(s, "|---|---|---|---|---|");
         for p in &c.points {
-            let _ = writeln!(s, "| {} | {} | {:.2} | {} |", kx_text(p.kx), j5_text(p.j5), p.tgamma, values_text(&p.values));
+            let _ = writeln!(s, "| {} | {} | {:.2} | {} | {} |", kx_text(p.kx), j5_text(p.j5), p.tgamma, values_text(&p.values), windows_text(&p.stable_speeds));
         }
         let _ = writeln!(s);
     }
@@ -657,6 +713,9 @@ rerun by `railsim reproduce` on stand-in tracks, with the paper's published numb
     write_run(&mut s, r);
     for t in &r.tracks {
         write_table(&mut s, t);
+    }
+    for t in &r.tracks {
+        write_stable_table(&mut s, t);
     }
     write_ranking(&mut s, r);
     write_speed_sweep(&mut s, r);
