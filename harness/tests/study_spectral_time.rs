@@ -11,6 +11,7 @@
 
 use std::f64::consts::PI;
 
+use railsim::reproduce::gap::GapBreakdown;
 use railsim::study::SpectralJ5;
 use railsim::track::{Plan, StandIn};
 use railvehicle::spectral::FrequencyResponse;
@@ -64,6 +65,21 @@ fn time_domain_run_on_a_synthesised_record_has_the_spectral_j5() {
     println!("track110, default vehicle: time domain {time_domain:.6}, line sum {line_sum:.6}, spectral {spectral:.6}");
     assert!((time_domain / line_sum - 1.0).abs() < 1e-6, "time domain {time_domain} vs line sum {line_sum}");
     assert!((spectral / time_domain - 1.0).abs() < 5e-3, "spectral {spectral} vs time domain {time_domain}");
+
+    // The report's breakdown of the gap (issue 13: about −0.19 % from the
+    // interpolation, −0.09 % from the start from rest) against this run:
+    // its steady value is the settled period's, its start from rest the first period's.
+    let first_period = (settled / (period_steps as f64 * h)).sqrt();
+    let g = GapBreakdown::measure(stand_in, &p, None).unwrap();
+    println!("{:?}", g.steps());
+    assert!((g.interpolated / time_domain - 1.0).abs() < 1e-6, "{g:?} vs settled {time_domain}");
+    assert!((g.from_rest / first_period - 1.0).abs() < 1e-12, "{g:?} vs first period {first_period}");
+    assert_eq!(g.spectral, spectral);
+    let steps = g.steps();
+    let pct = |i: usize| steps[i].1;
+    assert!(pct(1) < -0.15 && pct(1) > -0.23, "interpolation {steps:?}");
+    assert!(pct(2) < -0.04 && pct(2) > -0.14, "start from rest {steps:?}");
+    assert!(pct(0).abs() < 0.05, "line discretisation {steps:?}");
 }
 
 /// The stand-ins are calibrated (by their own module, independently) so that

@@ -266,6 +266,9 @@ pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
     bar.lock().expect("no panic while locked").finish();
     let text = table.to_text();
     print!("{text}");
+    if a.quick || a.method == Method::Time {
+        println!("{QUICK_WARNING}");
+    }
     write_atomically(&a.out.join("table.txt"), |w| std::io::Write::write_all(w, text.as_bytes())).map_err(|e| Failure::run(e.to_string()))?;
     write_atomically(&a.out.join("table.csv"), |w| std::io::Write::write_all(w, table.to_csv().as_bytes())).map_err(|e| Failure::run(e.to_string()))?;
     write_json(&a.out.join("table.json"), &table.to_json()).map_err(|e| Failure::run(e.to_string()))?;
@@ -279,6 +282,9 @@ pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
     }
     Ok(())
 }
+
+/// What a quick search's numbers are (printed after its results).
+const QUICK_WARNING: &str = "note: quick search (fewer samples and starts, about 1 % resolution): these optima are not converged, and a full run may find better ones by several points (Ly5 on track110: 4.3 % reduction quick, 10.1 % full)";
 
 /// Runs the reproduction with a progress bar.
 fn run_reproduction(options: &Options) -> Result<reproduce::Reproduction, Failure> {
@@ -338,7 +344,9 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), Failure> {
             for (t, s) in r.tracks.iter_mut().zip(STAND_INS.iter()) {
                 let p = Parameters::default();
                 let spectral = SpectralJ5::new(s.spectrum).cost(&p);
-                t.cross_check = Some((spectral, time_domain_j5(&fmu, s, &p)?));
+                let time = time_domain_j5(&fmu, s, &p)?;
+                t.cross_check = Some((spectral, time));
+                t.gap = reproduce::gap::GapBreakdown::measure(s, &p, Some(time)).map_err(|e| eprintln!("railsim: warning: the J5 gap was not measured: {e}")).ok();
             }
         }
         Err(e) => eprintln!("railsim: warning: no time-domain cross-check: {e}"),
@@ -357,6 +365,9 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), Failure> {
         }
     }
     println!("{} files under {} in {:.0} s (report.md)", files.len(), a.out.display(), r.seconds);
+    if a.quick {
+        println!("{QUICK_WARNING}");
+    }
     Ok(())
 }
 

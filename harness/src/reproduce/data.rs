@@ -90,6 +90,9 @@ pub struct TrackStudy {
     /// Spectral J5 against the time-domain FMU run on a synthesised record,
     /// for the default vehicle: `(spectral, time_domain)`.
     pub cross_check: Option<(f64, f64)>,
+    /// The difference between the two, measured stage by stage.
+    #[serde(default)]
+    pub gap: Option<super::gap::GapBreakdown>,
     /// Optimisations without a stable candidate (left out of the curves), in words.
     #[serde(default)]
     pub infeasible: Vec<String>,

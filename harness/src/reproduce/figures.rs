@@ -849,6 +849,7 @@ pub(crate) mod tests {
             tradeoffs,
             infeasible: Vec::new(),
             cross_check: Some((0.13 * scale, 0.1296 * scale)),
+            gap: None,
         }
     }
 

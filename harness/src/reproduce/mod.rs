@@ -6,6 +6,7 @@
 
 pub mod data;
 pub mod figures;
+pub mod gap;
 pub mod report;
 
 use std::path::{Path, PathBuf};
@@ -343,6 +344,7 @@ pub fn reproduce(options: &Options, progress: &(dyn Fn(usize, usize) + Sync)) ->
             speed_sweep,
             tradeoffs,
             cross_check: None,
+            gap: None,
             infeasible,
         });
     }

@@ -570,8 +570,9 @@ fn write_cross_check(s: &mut String, r: &Reproduction) {
     let _ = writeln!(s, "## Spectral against time-domain J5\n");
     let _ = writeln!(
         s,
-        "The default vehicle's J5 from the spectral evaluator against a time-domain FMU run on a record synthesised from the same spectrum: \
-they should agree within the record's statistical scatter.\n"
+        "The default vehicle's J5 from the spectral evaluator against a time-domain FMU run over one length (5 km) of a record synthesised from the same spectrum. \
+The record is a periodic sum of cosines, one per spectral bin with the bin's exact power, so there is no statistical scatter: the difference is systematic, and \
+each part of it is measured below (in this run, not estimated).\n"
     );
     let _ = writeln!(s, "| track | spectral J5 [m/s²] | time-domain J5 [m/s²] | difference [%] |");
     let _ = writeln!(s, "|---|---|---|---|");
@@ -587,6 +588,16 @@ they should agree within the record's statistical scatter.\n"
         }
     }
     let _ = writeln!(s);
+    for t in &r.tracks {
+        let Some(g) = &t.gap else { continue };
+        let _ = writeln!(s, "{}: where the difference comes from, each stage against the one before (measured):\n", track_title(&t.track));
+        let _ = writeln!(s, "| stage | change of J5 [%] |");
+        let _ = writeln!(s, "|---|---|");
+        for (stage, pct) in g.steps() {
+            let _ = writeln!(s, "| {stage} | {} |", signed(pct, 3));
+        }
+        let _ = writeln!(s);
+    }
     let notes: Vec<(&str, &String)> = r.tracks.iter().flat_map(|t| t.infeasible.iter().map(move |n| (t.track.as_str(), n))).collect();
     if !notes.is_empty() {
         let _ = writeln!(s, "## Points without a stable vehicle
@@ -689,8 +700,9 @@ section."
     if r.quick {
         let _ = writeln!(
             s,
-            "- **Quick run.** This report is from a `--quick` run: fewer Kx points and optimiser starts, and a coarser speed grid. Its optima may sit slightly above a full \
-run's, and curves have fewer points; missing figure curves are left out rather than drawn empty."
+            "- **Quick run.** This report is from a `--quick` run: fewer Kx points and optimiser starts, and a coarser speed grid. Its optima are not converged: they may \
+sit above a full run's by several points of reduction (Ly5 on track110: 4.3 % quick against 10.1 % full), and curves have fewer points; missing figure curves \
+are left out rather than drawn empty."
         );
     }
     let _ = writeln!(s);
