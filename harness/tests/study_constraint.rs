@@ -10,7 +10,7 @@ use railsim::study::{optimise, OptimiseOptions, Screen, SearchOptions, SearchSpa
 use railsim::track::{Spectrum, StandIn, TrackSpectrum, Waveband};
 use railvehicle::stability::eigenvalues;
 use railvehicle::LateralLayout::Ly2;
-use railvehicle::LongitudinalLayout::Lx1;
+use railvehicle::LongitudinalLayout::{Lx1, Lx2};
 use railvehicle::{Param, Parameters, Vehicle};
 
 /// The smallest damping ratio over speeds `from..=to` every 0.1 m/s, from
@@ -47,6 +47,25 @@ fn a_stability_constrained_optimum_meets_its_constraint() {
     assert!(limit.binds(&constrained.params, 2e-3));
     // The reported J5 is the objective's, independent of the constraint.
     assert_eq!(constrained.j5, j5.j5(&constrained.params).unwrap());
+}
+
+/// 5 % from 5 to 45 m/s with Ly2/Lx2 (with Ly2/Lx1 the quick search finds
+/// no vehicle that meets it; the longitudinal network helps): the default
+/// vehicle (the search's first start) breaks it, so the search must first find a feasible vehicle; the optimum
+/// then meets the constraint on a finer grid, checked with the eigenvalues.
+#[test]
+fn a_search_that_starts_infeasible_finds_a_feasible_optimum() {
+    let j5 = SpectralJ5::new(StandIn::named("track110").unwrap().spectrum);
+    let space = SearchSpace::for_layouts(&Parameters::default(), Ly2, Lx2).unwrap();
+    assert!(least_damping(space.base(), 5.0, 45.0) < 0.05, "the default vehicle should break the constraint");
+    // A 1 m/s grid and four starts keep it quick; the check is on 0.1 m/s.
+    let limit = StabilityConstraint::new(5.0, 45.0, 1.0, 0.05).unwrap();
+    let search = SearchOptions { explore_starts: 4, ..SearchOptions::quick() };
+    let options = OptimiseOptions { search, screen: Screen::ByObjective, stability: Some(limit), ..OptimiseOptions::default() };
+    let m = optimise(&space, &|p: &Parameters| j5.cost(p), &options).unwrap();
+    let d = least_damping(&m.params, 5.0, 45.0);
+    assert!(d >= 0.05 - 1e-3, "least damping ratio {d} of {m:?}");
+    assert!(m.rejected > 0 && m.j5 == j5.j5(&m.params).unwrap(), "{m:?}");
 }
 
 #[test]
