@@ -138,3 +138,45 @@ fn a_tgamma_limit_is_met_and_reported_as_binding_when_active() {
     let r = run("3.0", &dir.path().join("infeasible"));
     assert_eq!(r.status.code(), Some(1), "{}", String::from_utf8_lossy(&r.stderr));
 }
+
+/// `--bounds FILE`: the optimum stays inside the file's range (here it
+/// binds: Ly1's best csy, about 1.5e4, lies above it); bad files exit 2
+/// naming the file, the key and the allowed names, with nothing written.
+#[test]
+fn bounds_from_a_file_are_kept_and_bad_ones_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let run = |bounds: &std::path::Path, out: &std::path::Path, layouts: &str| {
+        Command::new(env!("CARGO_BIN_EXE_railsim"))
+            .args(["optimise", "--layouts", layouts, "--quick", "--bounds", bounds.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .expect("railsim runs")
+    };
+    let out = dir.path().join("ok");
+    let r = run(&file("ok.json", r#"{"csy": {"min": 2e3, "max": 8e3}}"#), &out, "1");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("table.json")).unwrap()).unwrap();
+    let csy = table["rows"][0]["parameters"]["csy"].as_f64().unwrap();
+    assert!((2e3..=8e3 * (1.0 + 1e-12)).contains(&csy), "csy {csy}");
+    assert!((csy / 8e3 - 1.0).abs() < 1e-9, "the upper bound should bind: csy {csy}");
+    assert_eq!(table["rows"][0]["at_range_end"][0], "csy");
+
+    for (name, text, layouts, says) in [
+        ("ky.json", r#"{"Ky": {"max": 1e6}}"#, "1", "at Ky: not an optimisable parameter; allowed are ksy, csy, bsy, bsyp, ksx, csx"),
+        ("ksy.json", r#"{"ksy": {"min": 1e5}}"#, "1,2", "at ksy: not a free parameter of the layouts optimised; allowed are bsyp, csy"),
+        ("order.json", r#"{"csy": {"min": 5e4, "max": 5e3}}"#, "1", "at csy: min"),
+        ("text.json", "csy = 1", "1", "not JSON"),
+    ] {
+        let out = dir.path().join(format!("out-{name}"));
+        let path = file(name, text);
+        let r = run(&path, &out, layouts);
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{name}: {stderr}");
+        assert!(stderr.contains(says) && stderr.contains(name), "{name}: {stderr}");
+        assert!(!out.exists(), "{name} wrote {}", out.display());
+    }
+}

@@ -9,7 +9,7 @@ use railvehicle::{LateralLayout, LongitudinalLayout, Param, Parameters};
 use crate::fmi::Fmu;
 use crate::reproduce::{self, figures, report, steady_tgamma, Options, OPERATING_SPEED};
 use crate::run::{write_atomically, write_json, RearDelay, Scenario, Stop, Track, Value};
-use crate::study::{layout_table, LayoutTable, OptimiseOptions, Screen, SearchOptions, SpectralJ5, StabilityConstraint, DEFAULT_SPEED_STEP};
+use crate::study::{layout_table, Bounds, LayoutTable, SearchSpace, OptimiseOptions, Screen, SearchOptions, SpectralJ5, StabilityConstraint, DEFAULT_SPEED_STEP};
 use crate::track::{Spectrum, StandIn, TrackSpectrum, Waveband, STAND_INS};
 
 use super::output::prepare_dir;
@@ -61,6 +61,9 @@ pub struct OptimiseArgs {
     /// (it depends on Kx only: a Kx above what the limit allows leaves nothing feasible).
     #[arg(long, value_name = "N")]
     max_tgamma: Option<f64>,
+    /// Search ranges of one's own, a JSON file: {"csy": {"min": 5e3, "max": 5e4}, "ksy": {"min": 1e5, "max": "inf"}, "bsyp": {"max": 2e4}}.
+    #[arg(long, value_name = "FILE")]
+    bounds: Option<PathBuf>,
     /// Fewer samples and starts (and ~1 % resolution).
     #[arg(long)]
     quick: bool,
@@ -209,6 +212,28 @@ const TGAMMA_BINDING_TOLERANCE: f64 = 1e-3;
 /// (damping ratio): the search's mesh ends about this close to a barrier.
 const BINDING_TOLERANCE: f64 = 2e-3;
 
+/// The bounds of `--bounds FILE`, checked against the layouts' free
+/// parameters and the parameters' own ranges (errors name the file).
+fn read_bounds(path: Option<&std::path::Path>, base: &Parameters, layouts: &[LateralLayout], lx: LongitudinalLayout) -> Result<Bounds, Failure> {
+    let Some(path) = path else { return Ok(Bounds::default()) };
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| Failure::bad_input(format!("--bounds {shown}: cannot read it: {e}")))?;
+    let bounds = Bounds::parse(&text).map_err(|e| Failure::bad_input(format!("--bounds {shown}: {e}")))?;
+    let spaces = layouts.iter().map(|&ly| SearchSpace::for_layouts(base, ly, lx)).collect::<Result<Vec<_>, _>>().map_err(|e| Failure::bad_input(e.to_string()))?;
+    for b in &bounds.0 {
+        if !spaces.iter().any(|s| s.dims().iter().any(|d| d.param == b.param)) {
+            let mut free: Vec<&str> = spaces.iter().flat_map(|s| s.dims().iter().map(|d| d.param.name())).collect();
+            free.sort();
+            free.dedup();
+            return Err(Failure::bad_input(format!("--bounds {shown}: at {}: not a free parameter of the layouts optimised; allowed are {}", b.param.name(), free.join(", "))));
+        }
+    }
+    for s in &spaces {
+        SearchSpace::new(s.base().clone(), bounds.apply(s.dims())).map_err(|e| Failure::bad_input(format!("--bounds {shown}: {e}")))?;
+    }
+    Ok(bounds)
+}
+
 /// The spectrum of `--spectrum NAME [--band B]`, or `None` for the stand-in of `--track`.
 fn spectrum_track(name: Option<&str>, band: Option<&str>) -> Result<Option<TrackSpectrum>, Failure> {
     let Some(name) = name else { return Ok(None) };
@@ -240,6 +265,7 @@ pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
         .with(Param::V, a.speed)
         .and_then(|p| p.with(Param::Kx, a.kx))
         .map_err(|e| Failure::bad_input(e.to_string()))?;
+    let bounds = read_bounds(a.bounds.as_deref(), &base, &layouts, lx)?;
     prepare_dir(&a.out)?;
     let search = if a.quick || a.method == Method::Time { SearchOptions::quick() } else { SearchOptions::default() };
     let spectral = SpectralJ5::new(own_spectrum.unwrap_or(track.spectrum));
@@ -253,12 +279,12 @@ pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
     };
     let table = match a.method {
         Method::Spectral => {
-            let options = OptimiseOptions { search, screen: Screen::ByObjective, stability: constraint, max_tgamma: a.max_tgamma, ..OptimiseOptions::default() };
+            let options = OptimiseOptions { search, screen: Screen::ByObjective, stability: constraint, max_tgamma: a.max_tgamma, bounds: bounds.clone(), ..OptimiseOptions::default() };
             layout_table(&base, &layouts, lx, &|p: &Parameters| spectral.cost(p), &options, &on_done)
         }
         Method::Time => {
             let fmu = Fmu::open(a.fmu.clone().unwrap_or_else(default_fmu))?;
-            let options = OptimiseOptions { search, screen: Screen::Eigenvalues, stability: constraint, max_tgamma: a.max_tgamma, ..OptimiseOptions::default() };
+            let options = OptimiseOptions { search, screen: Screen::Eigenvalues, stability: constraint, max_tgamma: a.max_tgamma, bounds, ..OptimiseOptions::default() };
             layout_table(&base, &layouts, lx, &|p: &Parameters| time_domain_j5(&fmu, track, p).unwrap_or(f64::INFINITY), &options, &on_done)
         }
     }
@@ -416,7 +442,17 @@ pub fn bench_studies(fmu_path: &std::path::Path) -> Result<(), Failure> {
     let spectral_total = began.elapsed().as_secs_f64();
     let spectral_evals: usize = table.rows.iter().map(|r| r.evaluations).sum();
     println!("railsim bench --studies: Table 2 (six layouts, Lx1, track110, 31 m/s)");
-    println!("  spectral J5, default search:   {spectral_total:>8.2} s for {spectral_evals} evaluations ({:.3} ms each; goal: table <= 60 s)", 1e3 * spectral_total / spectral_evals as f64);
+    println!("  spectral J5, default search:   {spectral_total:>8.2} s for {spectral_evals} evaluations ({:.3} ms each; goal: table <= 10 s on 2 cores)", 1e3 * spectral_total / spectral_evals as f64);
+
+    // The whole reproduction, uncached: both tracks' tables, the tables
+    // stable from 5 to 45 m/s, the speed sweep and every trade-off point.
+    let options = Options { quick: false, tracks: STAND_INS.iter().collect(), cache: None, tradeoffs: true, stable_tables: true };
+    let began = std::time::Instant::now();
+    let r = reproduce::reproduce(&options, &|_, _| {}).map_err(|e| Failure::run(e.to_string()))?;
+    let whole = began.elapsed().as_secs_f64();
+    let optimisations = reproduce::total_jobs(&options);
+    let stable: f64 = r.tracks.iter().flat_map(|t| t.stable_table.iter().map(|row| row.seconds)).sum();
+    println!("  full reproduce (no cache), {optimisations} optimisations: {whole:>8.1} s (goal: <= 360 s on 2 cores; of it the stability-constrained tables {stable:.1} s of optimiser time)");
 
     let quick = OptimiseOptions { search: SearchOptions::quick(), screen: Screen::Eigenvalues, threads: Some(1), ..OptimiseOptions::default() };
     let ly1 = |objective: &(dyn Fn(&Parameters) -> f64 + Sync)| -> Result<(f64, usize, f64), Failure> {

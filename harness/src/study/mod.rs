@@ -6,6 +6,7 @@
 //!   `0` (no inerter) and `∞` (a rigid series element) as exact corners;
 //! - [`search`]: seeded Latin-hypercube sampling, then coarse pattern searches
 //!   from one sample per basin, then refinement of the best;
+//! - [`bounds`]: search ranges of one's own (`--bounds FILE`);
 //! - [`constraint`]: stability with a minimum damping ratio over a speed range;
 //! - [`objective`]: J5 from the frequency response on a track spectrum;
 //! - [`optimise`]: one layout (with a stability screen), or several in parallel;
@@ -23,6 +24,7 @@
 //! print!("{}", table.to_text());
 //! ```
 
+pub mod bounds;
 pub mod constraint;
 pub mod objective;
 pub mod optimise;
@@ -30,6 +32,7 @@ pub mod search;
 pub mod space;
 pub mod table;
 
+pub use bounds::Bounds;
 pub use constraint::{least_damping_ratio, ConstraintError, DampingMargin, StabilityConstraint, DEFAULT_SPEED_STEP};
 pub use objective::SpectralJ5;
 pub use optimise::{optimise, optimise_all, screened_cost, OptimiseOptions, Optimum, Screen, StudyError};

@@ -45,6 +45,9 @@ pub struct OptimiseOptions {
     /// Candidates must also keep the steady mean Tγ [N] in the paper's curve
     /// (R = 1000 m, cant π/30, at the study's speed) at most this.
     pub max_tgamma: Option<f64>,
+    /// Search ranges replacing the defaults of the parameters they name
+    /// (applied by [`super::layout_table`]).
+    pub bounds: super::bounds::Bounds,
 }
 
 impl Default for OptimiseOptions {
@@ -56,6 +59,7 @@ impl Default for OptimiseOptions {
             threads: None,
             stability: None,
             max_tgamma: None,
+            bounds: Default::default(),
         }
     }
 }

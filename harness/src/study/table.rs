@@ -43,8 +43,13 @@ where
     if !baseline_j5.is_finite() {
         return Err(StudyError::Baseline { j5: baseline_j5 });
     }
-    let spaces =
-        layouts.iter().map(|&ly| SearchSpace::for_layouts(base, ly, longitudinal)).collect::<Result<Vec<_>, _>>()?;
+    let spaces = layouts
+        .iter()
+        .map(|&ly| {
+            let space = SearchSpace::for_layouts(base, ly, longitudinal)?;
+            SearchSpace::new(space.base().clone(), options.bounds.apply(space.dims()))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let rows = optimise_all(&spaces, objective, options, on_done).into_iter().collect::<Result<Vec<_>, _>>()?;
     Ok(LayoutTable { baseline, baseline_j5, rows, wall_time: start.elapsed() })
 }
