@@ -251,12 +251,13 @@ fn write_stable_table(s: &mut String, t: &TrackStudy) {
     }
     let title = track_title(&t.track);
     let (lo, hi) = super::SERVICE_SPEEDS;
-    let _ = writeln!(s, "## {title}: optimised layouts that are stable from {lo} to {hi} m/s
-");
+    let _ = writeln!(s, "## {title}: optimised layouts that are stable from {lo} to {hi} m/s\n");
     let _ = writeln!(
         s,
-        "The paper optimises at V_op only, and some of its optima are unstable at other speeds they would run at (the column \"stable at\" above). Here each layout is re-optimised for J5 at V_op with the constraint that every mode be damped (damping ratio ≥ 0) at every speed of a grid from {lo} to {hi} m/s: what the paper's percentages become when a design must be stable at every speed it runs at. \"binds\": the optimum sits on the constraint (least damping ratio within 2e-3 of 0).
-"
+        "The paper optimises at V_op only, and some of its optima are unstable at other speeds they would run at (the column \"stable at\" above). \
+Here each layout is re-optimised for J5 at V_op with the constraint that every mode be damped (damping ratio ≥ 0) at every speed of a grid from {lo} to {hi} m/s: \
+what the paper's percentages become when a design must be stable at every speed it runs at. \"binds\": the optimum sits on the constraint (least damping ratio \
+within 2e-3 of 0).\n"
     );
     let _ = writeln!(s, "| layout | J5 at V_op only [m/s²] | reduction [%] | J5 stable {lo}–{hi} m/s [m/s²] | reduction [%] | cost of stability [%] | least damping ratio (at m/s) | constraint | parameters (N/m, N·s/m, kg) | stable at [m/s] |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
@@ -600,9 +601,8 @@ each part of it is measured below (in this run, not estimated).\n"
     }
     let notes: Vec<(&str, &String)> = r.tracks.iter().flat_map(|t| t.infeasible.iter().map(move |n| (t.track.as_str(), n))).collect();
     if !notes.is_empty() {
-        let _ = writeln!(s, "## Points without a stable vehicle
-");
-        let _ = writeln!(s, "No candidate of these optimisations was stable at V_op, so they have no J5 and are left out of the tables and curves:\n");
+        let _ = writeln!(s, "## Points without a stable vehicle\n");
+        let _ = writeln!(s, "No candidate of these optimisations was stable at V_op (for the stable tables: at every service speed), so they have no J5 and are left out of the tables and curves:\n");
         for (track, note) in notes {
             let _ = writeln!(s, "- {}: {note}", track_title(track));
         }
