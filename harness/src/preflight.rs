@@ -162,22 +162,65 @@ fn causality_words(c: Causality) -> &'static str {
 }
 
 /// A warning when `speed` is at or above the FMU's calculated `criticalSpeed`
-/// (read in initialisation mode, before the first step); nothing for FMUs
-/// without one, nor when it is the search's ceiling (stable up to at least
-/// that speed: above it, the FMU's own instability warning speaks).
+/// (read in initialisation mode, before the first step), with the FMU's
+/// `maxRealEigenvalue` at `speed` to tell a vehicle that hunts at this speed
+/// from one that is stable again above an unstable window; nothing for FMUs
+/// without a critical speed.
 pub fn above_critical_speed(instance: &mut crate::fmi::Instance, speed: f64) -> Option<String> {
-    let critical = match instance.get_value("criticalSpeed") {
-        Ok(crate::fmi::Value::Real(v)) => v,
-        _ => return None,
+    let real = |instance: &mut crate::fmi::Instance, name: &str| match instance.get_value(name) {
+        Ok(crate::fmi::Value::Real(v)) => Some(v),
+        _ => None,
     };
-    critical_speed_warning(speed, critical)
+    let critical = real(instance, "criticalSpeed")?;
+    critical_speed_warning(speed, critical, real(instance, "maxRealEigenvalue"))
 }
 
-/// The warning for a run at `speed` [m/s] at or above the vehicle's `critical`
-/// speed (else none, also when `critical` is the search's ceiling).
-pub fn critical_speed_warning(speed: f64, critical: f64) -> Option<String> {
-    let searched = critical.is_finite() && critical < railvehicle::stability::SEARCH_MAX_SPEED;
-    (searched && speed >= critical).then(|| {
-        format!("the speed {speed} m/s is above the critical speed {critical:.2} m/s: expect hunting, and results that do not settle")
+/// The warning for a run at `speed` [m/s] at or above the vehicle's first
+/// `critical` speed (none below it, nor when `critical` is the search's ceiling:
+/// stable up to at least that speed). `growth`: the largest real part of the
+/// eigenvalues at `speed` [1/s], if known: a vehicle that is stable at `speed`
+/// despite an unstable window below it gets a note, not "expect hunting".
+pub fn critical_speed_warning(speed: f64, critical: f64, growth: Option<f64>) -> Option<String> {
+    use railvehicle::stability::{INSTABILITY_THRESHOLD, SEARCH_MAX_SPEED};
+    let searched = critical.is_finite() && critical < SEARCH_MAX_SPEED;
+    if !searched || speed < critical {
+        return None;
+    }
+    Some(match growth {
+        Some(g) if g <= INSTABILITY_THRESHOLD => format!(
+            "the speed {speed} m/s is above the first critical speed {critical:.2} m/s, but the vehicle is stable again at {speed} m/s: \
+             it is unstable in a window below this speed (`railsim analyse` lists its stable windows)"
+        ),
+        _ => format!("the speed {speed} m/s is above the critical speed {critical:.2} m/s: expect hunting, and results that do not settle"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::critical_speed_warning;
+    use railvehicle::stability::{critical_speed, max_real_eigenvalue};
+    use railvehicle::{Param, Parameters, Vehicle};
+
+    fn at(speed: f64) -> (f64, f64) {
+        let p = Parameters::default().with(Param::V, speed).unwrap();
+        (critical_speed(&p).unwrap().value(), max_real_eigenvalue(&Vehicle::new(&p)).unwrap())
+    }
+
+    #[test]
+    fn hunting_is_warned_only_where_the_vehicle_is_unstable() {
+        // The default vehicle: first crossing 51.07 m/s, unstable above it.
+        let (critical, growth) = at(60.0);
+        assert!((critical - 51.07).abs() < 0.01 && growth > 0.0);
+        let w = critical_speed_warning(60.0, critical, Some(growth)).unwrap();
+        assert!(w.contains("expect hunting") && w.contains("51.07"), "{w}");
+        let (_, growth) = at(31.0);
+        assert_eq!(critical_speed_warning(31.0, critical, Some(growth)), None);
+        // Above the first crossing but stable again (an unstable window below): a note, not hunting.
+        let w = critical_speed_warning(31.0, 6.3, Some(-0.5)).unwrap();
+        assert!(w.contains("stable again at 31 m/s") && !w.contains("hunting"), "{w}");
+        // The search's ceiling means "stable up to at least 150 m/s": nothing to say.
+        assert_eq!(critical_speed_warning(160.0, railvehicle::stability::SEARCH_MAX_SPEED, None), None);
+        // Growth unknown (an FMU without maxRealEigenvalue): the first crossing decides.
+        assert!(critical_speed_warning(60.0, critical, None).unwrap().contains("hunting"));
+    }
 }

@@ -129,10 +129,10 @@ pub fn simulate(scenario: &Scenario) -> Result<Simulated, RunError> {
     let params = parameters(scenario)?;
     let is_vehicle_run = scenario.track.is_some() || scenario.speed.is_some();
     let vehicle = Vehicle::try_new(&params).map_err(|e| RunError::BadInput(format!("parameters: these values give no usable model: {e}")))?;
-    max_real_eigenvalue(&vehicle).map_err(|e| RunError::BadInput(format!("parameters: these values give no usable model: {e}")))?;
+    let growth = max_real_eigenvalue(&vehicle).map_err(|e| RunError::BadInput(format!("parameters: these values give no usable model: {e}")))?;
     let mut warnings = scenario.warnings.clone();
     if let (true, Ok(critical)) = (is_vehicle_run, critical_speed(&params)) {
-        warnings.extend(critical_speed_warning(params.speed(), critical.value()));
+        warnings.extend(critical_speed_warning(params.speed(), critical.value(), Some(growth)));
     }
     let (speed, delay) = if is_vehicle_run { (params.speed(), vehicle.derived().delay) } else { (0.0, 0.0) };
     let rear_offset = 2.0 * params.get(railvehicle::Param::Lwx);
