@@ -19,20 +19,18 @@ same conicity), so the Ly6 gain is a paired difference. Per sample:
 Writes OUT/monte_carlo.json (summary), OUT/monte_carlo.npz (every value) and,
 with matplotlib (examples/python/requirements.txt), OUT/monte_carlo.png.
 
-The figure and summary beside this file (monte_carlo.png, .json) are from
-``--local-cluster 2 --time-samples 100``: all 1,000 draws in the spectral
-J5 and the critical speed, the first 100 draws × 10 seeds × 5 km in the time
-domain (1,665 runs; the Ly6 draws unstable at 31 m/s have none), 541 s on
-this shared 2-core machine under a load of 10-14. The full time-domain study
-(1,000 × 10 × 2 vehicles, about 16,700 runs of 0.14 s) is about 40 min of
-one core: run it where the cores are free, or on a cluster.
+The figure and summary beside this file (monte_carlo.png, .json) are from the
+full study, ``--local-cluster 2``: 1,000 paired draws, each in the spectral J5
+and the critical speed and × 10 seeds × 5 km in the time domain (16,650 runs;
+the Ly6 draws unstable at 31 m/s have none), 1,333 s on this 2-core machine
+while other work ran beside it at low priority.
 
-Findings: a third of the Ly6 draws are unstable at 31 m/s (Ly6's critical
-speed, 34.6 m/s at the median, falls below 31 m/s at high conicity), and
-2 % of the default draws lose stability in a window near 5 m/s though
-stable at 31 m/s. Where both are stable the Ly6 gain is 40.5 % at the median
-(5-95 %: -21.6 to 50.3 %) spectrally and 41.3 % (-8.5 to 49.4 %) in the
-time domain, against the paper's single 43.6 %.
+Findings: a third of the Ly6 draws (33.5 %) are unstable at 31 m/s (Ly6's
+critical speed, 34.6 m/s at the median, 26.3-54.2 m/s for 5-95 %, falls below
+31 m/s at high conicity); every default draw is stable at 31 m/s, though 2 %
+lose stability in a window near 5 m/s. Where both are stable the Ly6 gain is
+40.5 % at the median (5-95 %: -21.6 to 50.3 %) spectrally and 40.2 % (-22.2 to
+50.1 %) in the time domain, against the paper's single 43.6 %.
 """
 
 from __future__ import annotations
