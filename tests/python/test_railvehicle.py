@@ -145,6 +145,22 @@ def test_spectral_j5_matches_the_reference_models_quadrature(name):
     assert rv.Vehicle(**params).j5("erri-low", band=(2.0, 100.0)) == pytest.approx(reference_j5(params, 2.119e-7, (2.0, 100.0)), rel=1e-6)
 
 
+@pytest.mark.parametrize("layout", [1, 6])
+def test_spectral_j5_is_railsims_bit_for_bit(layout, tmp_path):
+    """The same model-crate code behind `railsim optimise`: its baseline and its
+    optimum (parameters as railsim wrote them) give the package's J5 exactly."""
+    r = subprocess.run([str(RAILSIM), "optimise", "--track", "track110", "--layouts", str(layout), "--quick", "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    table = json.loads((tmp_path / "table.json").read_text())
+    base = {"lateralLayout": layout, "V": table["speed"]}
+    rows = [table["baseline"], *table["rows"]]
+    assert len(rows) == 2 and rows[1]["j5"] < rows[0]["j5"]
+    for row in rows:
+        params = {**base, **{k: (math.inf if v == "inf" else v) for k, v in row["parameters"].items()}}
+        assert rv.Vehicle(**params).j5("track110") == row["j5"], row
+
+
 def test_steady_curve_is_the_reference_models_and_the_papers_wear_number():
     for kx, paper in [(1e6, 3.2), (2e6, 13.0)]:
         got = rv.Vehicle(Kx=kx).steady_curve(1000.0, math.pi / 30)
