@@ -117,8 +117,8 @@ impl ContinuousVehicle<'_> {
     /// `ẋ = A x + B u + Bp p` (unused slots 0) and `d/dt ∫ay² = ay²`.
     pub fn derivatives(&self, full: &[f64; N_SLOTS], u: &Inputs) -> [f64; N_SLOTS] {
         let (x, _) = self.slots.scatter(full);
-        let xdot = self.linear_part(&x, u);
-        let ay = self.vehicle.accelerations(&x, u)[crate::vehicle::coord::YV];
+        let (xdot, qdd) = self.linear_part(&x, u);
+        let ay = qdd[crate::vehicle::coord::YV];
         let mut d = self.slots.gather(&xdot, 0.0);
         d[AY_INTEGRAL] = ay * ay;
         d
@@ -129,9 +129,10 @@ impl ContinuousVehicle<'_> {
     pub fn derivatives_along(&self, full: &[f64; N_SLOTS], u: &Inputs, dfull: &[f64; N_SLOTS], du: &Inputs) -> [f64; N_SLOTS] {
         let (x, _) = self.slots.scatter(full);
         let (dx, _) = self.slots.scatter(dfull);
-        let mut d = self.slots.gather(&self.linear_part(&dx, du), 0.0);
+        let (dxdot, dqdd) = self.linear_part(&dx, du);
+        let mut d = self.slots.gather(&dxdot, 0.0);
         let yv = crate::vehicle::coord::YV;
-        d[AY_INTEGRAL] = 2.0 * self.vehicle.accelerations(&x, u)[yv] * self.vehicle.accelerations(&dx, du)[yv];
+        d[AY_INTEGRAL] = 2.0 * self.vehicle.accelerations(&x, u)[yv] * dqdd[yv];
         d
     }
 
@@ -155,13 +156,14 @@ impl ContinuousVehicle<'_> {
         along
     }
 
-    /// `A x + B u + Bp p` on the model's own states.
-    fn linear_part(&self, x: &[f64], u: &Inputs) -> Vec<f64> {
+    /// `A x + B u + Bp p` on the model's own states, and the accelerations
+    /// `q''` in it (the caller's `ay` is one of them: not computed twice).
+    fn linear_part(&self, x: &[f64], u: &Inputs) -> (Vec<f64>, [f64; NQ]) {
         let n = x.len();
         let v = self.vehicle;
         let (track, ports) = (u.as_array(), u.ports.as_array());
         let qdd = v.accelerations(x, u);
-        (0..n)
+        let xdot = (0..n)
             .map(|r| {
                 if r < NQ {
                     x[NQ + r]
@@ -174,7 +176,8 @@ impl ContinuousVehicle<'_> {
                     a + b + p
                 }
             })
-            .collect()
+            .collect();
+        (xdot, qdd)
     }
 }
 

@@ -26,6 +26,23 @@ import fmpy.ssp.simulation as fmpy_sim
 from fmpy.ssp.ssd import ParameterSet, read_ssd, get_connections
 
 
+NS = ('xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
+      'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
+      'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+      'xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"')
+
+
+def ssd_document(name: str, elements: list[str], links, stop: float, annotations: str = "") -> str:
+    """A SystemStructure.ssd of `elements` (ssd:Component texts) joined by
+    `links` (start element, connector, end element, connector), stopping at `stop`."""
+    connections = "".join(f'<ssd:Connection startElement="{a}" startConnector="{b}" endElement="{c}" endConnector="{d}"/>'
+                          for a, b, c, d in links)
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription {NS} version="1.0" name="{name}">'
+            f'<ssd:System name="{name}"><ssd:Elements>{"".join(elements)}</ssd:Elements>'
+            f'<ssd:Connections>{connections}</ssd:Connections>{annotations}</ssd:System>'
+            f'<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/></ssd:SystemStructureDescription>\n')
+
+
 def railsim_system(railsim: Path, ssp: Path, out: Path, *args: str):
     """`railsim system` on `ssp`: the CSV header and rows."""
     r = subprocess.run([str(railsim), "system", str(ssp), "--out", str(out), "--no-plots", *args],

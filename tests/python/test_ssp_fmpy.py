@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 from fmpy.ssp.simulation import simulate_ssp
 
-from ssp_helpers import compare, fmpy_parameter_set, railsim_system, simulate_ssp_from_initial_outputs
+from ssp_helpers import compare, fmpy_parameter_set, railsim_system, simulate_ssp_from_initial_outputs, ssd_document
 
 ROOT = Path(__file__).resolve().parents[2]
 VEHICLE = Path(os.environ.get("RAILSIM_FMU", ROOT / "target/fmu/TwoAxleRailVehicle.fmu"))
@@ -33,11 +33,6 @@ LAG = Path(os.environ.get("RAILSIM_LAG_FMU", ROOT / "target/fmu/FirstOrderLag.fm
 RAILSIM = Path(os.environ.get("RAILSIM_BIN", ROOT / "target/debug/railsim"))
 
 STEP, STOP = 2.0 ** -9, 0.5   # binary fractions: fmpy accumulates its time
-
-NS = ('xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
-      'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
-      'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
-      'xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"')
 
 # component -> (source, [(connector, kind)], {parameter: (ssv type, value)})
 CAR_PORTS = [("track1.y", "input"), ("track2.y", "input"), ("carbody.y", "output"),
@@ -74,15 +69,10 @@ def system_structure() -> str:
         elements.append(f'<ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" source="{source}">'
                         f'<ssd:Connectors>{connectors}</ssd:Connectors>'
                         f'<ssd:ParameterBindings>{binding}</ssd:ParameterBindings></ssd:Component>')
-    connections = "".join(f'<ssd:Connection startElement="{a}" startConnector="{b}" endElement="{c}" endConnector="{d}"/>'
-                          for a, b, c, d in CONNECTIONS)
     oms = ('<ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations><oms:SimulationInformation>'
            f'<oms:FixedStepMaster description="oms-ma" stepSize="{STEP}" absoluteTolerance="1e-4" relativeTolerance="1e-4"/>'
            '</oms:SimulationInformation></oms:Annotations></ssc:Annotation></ssd:Annotations>')
-    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription {NS} version="1.0" name="TwoCars">'
-            f'<ssd:System name="TwoCars"><ssd:Elements>{"".join(elements)}</ssd:Elements>'
-            f'<ssd:Connections>{connections}</ssd:Connections>{oms}</ssd:System>'
-            f'<ssd:DefaultExperiment startTime="0" stopTime="{STOP}"/></ssd:SystemStructureDescription>\n')
+    return ssd_document("TwoCars", elements, CONNECTIONS, STOP, oms)
 
 
 @pytest.fixture(scope="module")

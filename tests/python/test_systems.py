@@ -20,16 +20,12 @@ import pytest
 import scipy.linalg
 
 import reference_model as rm
-from ssp_helpers import railsim_system
+from ssp_helpers import railsim_system, ssd_document
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target/fmu"
 SSP_DIR = ROOT / "target/ssp"
 RAILSIM = Path(os.environ.get("RAILSIM_BIN", ROOT / "target/debug/railsim"))
-
-NS = ('xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
-      'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
-      'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"')
 
 C_SKY, LAG_T, LAG_U = 2.0e5, 0.2, 1.0e-3
 STOP = 2.0
@@ -66,11 +62,7 @@ def skyhook_loop_ssd() -> str:
     links = [("lag", "y", "vehicle", "track1.y"), ("lag", "y", "vehicle", "track2.y"),
              ("vehicle", "carbody.front.vy", "skyhook", "carbody.front.vy"), ("vehicle", "carbody.rear.vy", "skyhook", "carbody.rear.vy"),
              ("skyhook", "actuator1.force", "vehicle", "actuator1.force"), ("skyhook", "actuator2.force", "vehicle", "actuator2.force")]
-    connections = "".join(f'<ssd:Connection startElement="{a}" startConnector="{b}" endElement="{c}" endConnector="{d}"/>' for a, b, c, d in links)
-    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription {NS} version="1.0" name="SkyhookLoop">'
-            f'<ssd:System name="SkyhookLoop"><ssd:Elements>{"".join(elements)}</ssd:Elements>'
-            f'<ssd:Connections>{connections}</ssd:Connections></ssd:System>'
-            f'<ssd:DefaultExperiment startTime="0" stopTime="{STOP}"/></ssd:SystemStructureDescription>\n')
+    return ssd_document("SkyhookLoop", elements, links, STOP)
 
 
 @pytest.fixture(scope="module")
