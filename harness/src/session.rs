@@ -323,12 +323,18 @@ struct Assessed {
     sample_rate: f64,
 }
 
+/// The front wheelset's distance along the track at each of `times` [m]: on
+/// the track's passage, else `V t − offset` (the CSV's `distance` column).
+pub fn front_distances(passage: Option<&Passage>, speed: f64, offset: f64, times: &[f64]) -> Vec<f64> {
+    times.iter().map(|&t| passage.map_or(speed * t - offset, |p| p.distance(t))).collect()
+}
+
 /// Adds `distance` (front wheelset [m]) first; the front inputs
 /// `track1.y`, `track1.curvature`, `track1.cant` after it (a straight record: only
 /// `track1.y`); and `comfort.Cy` (EN 12299 continuous comfort) when `carbody.ay` is recorded.
 fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec: &mut Recording, step: f64) -> Assessed {
     // The passage's own numbers, so the columns are the inputs to the bit.
-    let distance: Vec<f64> = rec.time.iter().map(|&t| passage.map_or(speed * t - offset, |p| p.distance(t))).collect();
+    let distance = front_distances(passage, speed, offset, &rec.time);
     rec.insert_column(0, "distance", "m", &distance);
     if let Some(passage) = passage {
         let components: &[(Component, &str, &str)] = match passage.track {

@@ -179,9 +179,9 @@ pub fn simulate(scenario: &Scenario) -> Result<Simulated, RunError> {
     let u0: Vec<f64> = plan.inputs.iter().map(|s| s.value(0.0)).collect();
     slave.set_inputs(&u0).map_err(RunError::Fmu)?;
     let rec = plan.execute(&mut slave, &mut |_| {}).map_err(|e| RunError::Fmu(e.to_string()))?;
-    // railsim's expression for its distance column, so the two agree to the bit.
+    // railsim's distance column, so the two agree to the bit.
     let distance = is_vehicle_run.then(|| {
-        rec.time.iter().map(|&t| passage.as_ref().map_or(speed * t - scenario.offset, |p| p.distance(t))).collect()
+        railsim::session::front_distances(passage.as_deref(), speed, scenario.offset, &rec.time)
     });
     if let Some(Track::Line { line, .. }) = &scenario.track {
         warnings.extend(line.geometry().warnings(speed));
