@@ -54,6 +54,9 @@ fn call<M: Model>(c: fmi2Component, function: Function, name: &str, body: impl F
         if !function.allowed_in(comp.instance.state) {
             return Err(format!("illegal call in state {}", comp.instance.state));
         }
+        if !function.serves(comp.instance.interface) {
+            return Err(format!("illegal call in state {}: not a function of {}", comp.instance.state, interface_name(comp.instance.interface)));
+        }
         body(comp)
     }));
     let status = match outcome {
@@ -85,6 +88,14 @@ fn call<M: Model>(c: fmi2Component, function: Function, name: &str, body: impl F
         }
     }
     status
+}
+
+/// The interface as the standard names it, for messages.
+fn interface_name(i: Interface) -> &'static str {
+    match i {
+        Interface::CoSimulation => "Co-Simulation",
+        Interface::ModelExchange => "Model Exchange",
+    }
 }
 
 /// `call` for functions that only succeed or fail.
@@ -397,6 +408,14 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
         }
         // SAFETY: the host passes a state from fmi2GetFMUstate / fmi2DeSerializeFMUstate of this FMU.
         let snapshot = unsafe { &*(state as *const Snapshot<M>) };
+        if let Some(theirs) = snapshot.state.interface().filter(|&i| i != comp.instance.interface) {
+            return Err(format!(
+                "FMUstate was taken in state {} of {}: it cannot be restored into this instance of {}",
+                snapshot.state,
+                interface_name(theirs),
+                interface_name(comp.instance.interface)
+            ));
+        }
         comp.instance.restore(snapshot);
         Ok(())
     })

@@ -316,8 +316,11 @@ impl<M: Model> Instance<M> {
         if !time.is_finite() {
             return Err(format!("time = {time} is not allowed: it must be finite"));
         }
-        self.signals.time = time;
-        self.model.set_time(&self.signals);
+        let before = std::mem::replace(&mut self.signals.time, time);
+        if let Err(e) = self.model.set_time(&self.signals) {
+            self.signals.time = before;
+            return Err(e);
+        }
         Ok(())
     }
 

@@ -192,8 +192,11 @@ pub trait Model: Sized + Send + 'static {
         Err("this FMU has no continuous states (Co-Simulation only)".into())
     }
 
-    /// The master moved time on (`fmi2SetTime`; `signals.time` is the new time).
-    fn set_time(&mut self, _signals: &Signals) {}
+    /// The master moved time on (`fmi2SetTime`; `signals.time` is the new
+    /// time); `Err` when the model cannot be at that time (nothing changed).
+    fn set_time(&mut self, _signals: &Signals) -> Result<(), CallError> {
+        Ok(())
+    }
 
     /// For `ModelStructure`: each state derivative's value reference with
     /// the states and inputs it depends on. Default: none (no Model Exchange).

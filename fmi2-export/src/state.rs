@@ -6,6 +6,8 @@
 
 use std::fmt;
 
+use crate::model::Interface;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum State {
     Instantiated,
@@ -30,6 +32,15 @@ impl State {
     /// Numeric code used in serialised states.
     pub fn code(self) -> u8 {
         self as u8
+    }
+
+    /// The interface whose state machine alone has this state (`None`: both have it).
+    pub fn interface(self) -> Option<Interface> {
+        match self {
+            State::StepComplete => Some(Interface::CoSimulation),
+            State::EventMode | State::ContinuousTimeMode => Some(Interface::ModelExchange),
+            _ => None,
+        }
     }
 
     pub fn from_code(code: u8) -> Option<State> {
@@ -119,6 +130,21 @@ impl Function {
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed() & state.bit() != 0
     }
+
+    /// Whether the function is in the table of `interface`: the states the
+    /// two share (instantiated, terminated, error) would otherwise let
+    /// `fmi2GetNominalsOfContinuousStates` into Co-Simulation or
+    /// `fmi2SetRealInputDerivatives` into Model Exchange.
+    pub fn serves(self, interface: Interface) -> bool {
+        use Function::*;
+        match self {
+            SetRealInputDerivatives | GetRealOutputDerivatives | DoStep | CancelStep | GetStatus => interface == Interface::CoSimulation,
+            EnterEventMode | NewDiscreteStates | EnterContinuousTimeMode | CompletedIntegratorStep | SetTime | SetContinuousStates | GetContinuousStates | GetDerivatives | GetNominals => {
+                interface == Interface::ModelExchange
+            }
+            _ => true,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -144,5 +170,16 @@ mod tests {
         assert!(F::GetNominals.allowed_in(S::Instantiated) && !F::GetDerivatives.allowed_in(S::Instantiated));
         assert!(F::SetValue.allowed_in(S::ContinuousTimeMode) && F::GetValue.allowed_in(S::EventMode));
         assert!((0..8).all(|c| S::from_code(c).is_some_and(|s| s.code() == c)), "every state survives serialisation");
+    }
+
+    /// Each interface's functions only: the shared states admit no function of the other table.
+    #[test]
+    fn the_functions_of_one_interface_are_refused_by_the_other() {
+        use crate::model::Interface::{CoSimulation as Cs, ModelExchange as Me};
+        assert!(F::GetNominals.serves(Me) && !F::GetNominals.serves(Cs), "allowed in Instantiated, but Model Exchange only");
+        assert!(F::SetRealInputDerivatives.serves(Cs) && !F::SetRealInputDerivatives.serves(Me));
+        assert!(!F::GetRealOutputDerivatives.serves(Me) && !F::GetStatus.serves(Me) && !F::GetContinuousStates.serves(Cs));
+        assert!(F::GetDirectionalDerivative.serves(Cs) && F::GetDirectionalDerivative.serves(Me) && F::FmuState.serves(Me));
+        assert_eq!((S::EventMode.interface(), S::StepComplete.interface(), S::Terminated.interface()), (Some(Me), Some(Cs), None));
     }
 }

@@ -452,13 +452,21 @@ impl Model for VehicleInstance {
     }
 
     /// Slots the layout lacks are ignored; the integral behind `carbody.ayRms`
-    /// is kept at 0 or above (a solver's round-off may dip it below).
+    /// is kept at 0 or above (a solver's round-off may dip it below). States
+    /// whose outputs would not be finite are refused, nothing changed, as
+    /// inputs are (`fmi2SetReal`).
     fn set_continuous_states(&mut self, x: &[f64], signals: &Signals) -> Result<(), CallError> {
         let full: [f64; N_SLOTS] = x.try_into().map_err(|_| format!("{} states given, {N_SLOTS} expected", x.len()))?;
         let (x, integral) = SlotMap::new(self.sim.vehicle()).scatter(&full);
         let state = SimulatorState { x, time: signals.time - signals.start_time, ay_squared_integral: integral.max(0.0) };
+        let before = self.sim.state().clone();
         self.sim.restore(state)?;
         self.invalidate();
+        if let Some((name, value)) = self.first_non_finite_signal(signals) {
+            self.sim.restore(before).expect("the state before the call");
+            self.invalidate();
+            return Err(format!("these states would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)"));
+        }
         Ok(())
     }
 
@@ -467,12 +475,22 @@ impl Model for VehicleInstance {
         Ok(())
     }
 
-    /// The running RMS divides by the time since the start.
-    fn set_time(&mut self, signals: &Signals) {
-        let mut state = self.sim.state().clone();
+    /// The running RMS divides by the time since the start: a time too far
+    /// from it for a double, or so close that the RMS overflows, is refused.
+    fn set_time(&mut self, signals: &Signals) -> Result<(), CallError> {
+        let before = self.sim.state().clone();
+        let mut state = before.clone();
         state.time = signals.time - signals.start_time;
-        self.sim.restore(state).expect("the same state at a finite time");
+        let (t, start) = (signals.time, signals.start_time);
+        let beyond = |what: String| format!("time = {t:e} {what}: beyond what the model can represent (the time is unchanged)");
+        self.sim.restore(state).map_err(|_| beyond(format!("is {:e} s from startTime = {start:e}", t - start)))?;
         self.invalidate();
+        if let Some((name, value)) = self.first_non_finite_signal(signals) {
+            self.sim.restore(before).expect("the state before the call");
+            self.invalidate();
+            return Err(beyond(format!("would make {name} = {value}")));
+        }
+        Ok(())
     }
 
     fn derivative_dependencies(_variables: &[Variable<Binding>]) -> Vec<(u32, Vec<u32>)> {
