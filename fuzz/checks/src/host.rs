@@ -18,7 +18,7 @@ use fmi_sys::fmi2::*;
 /// for a loaded library, so the two can never list different functions.
 macro_rules! fmi_api {
     ($($field:ident: $symbol:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The FMI 2.0 Co-Simulation functions as plain C function pointers.
+        /// The FMI 2.0 Co-Simulation and Model Exchange functions as plain C function pointers.
         #[derive(Clone, Copy)]
         pub struct Api {
             $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
@@ -86,6 +86,16 @@ fmi_api! {
     get_integer_status: fmi2GetIntegerStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
     get_boolean_status: fmi2GetBooleanStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
     get_string_status: fmi2GetStringStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+    enter_event_mode: fmi2EnterEventMode: fn(fmi2Component) -> fmi2Status;
+    new_discrete_states: fmi2NewDiscreteStates: fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
+    enter_continuous_time_mode: fmi2EnterContinuousTimeMode: fn(fmi2Component) -> fmi2Status;
+    completed_integrator_step: fmi2CompletedIntegratorStep: fn(fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status;
+    set_time: fmi2SetTime: fn(fmi2Component, fmi2Real) -> fmi2Status;
+    set_continuous_states: fmi2SetContinuousStates: fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status;
+    get_derivatives: fmi2GetDerivatives: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+    get_event_indicators: fmi2GetEventIndicators: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+    get_continuous_states: fmi2GetContinuousStates: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+    get_nominals: fmi2GetNominalsOfContinuousStates: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
 }
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;

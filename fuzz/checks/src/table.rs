@@ -3,7 +3,7 @@
 
 use std::sync::OnceLock;
 
-use model_description::{variables, Causality, Type, Variable};
+use model_description::{variables, Binding, Causality, Type, Variable};
 
 /// Value references of one instance's observable values.
 #[derive(Debug)]
@@ -15,18 +15,32 @@ pub struct Table {
     pub booleans: Vec<u32>,
     pub outputs: Vec<u32>,
     pub inputs: Vec<u32>,
+    /// The continuous states and their derivatives, in slot order.
+    pub states: Vec<u32>,
+    pub derivatives: Vec<u32>,
 }
 
 pub fn table() -> &'static Table {
     static TABLE: OnceLock<Table> = OnceLock::new();
     TABLE.get_or_init(|| {
         let pick = |f: &dyn Fn(&Variable) -> bool| variables().iter().filter(|v| f(v)).map(|v| v.value_reference).collect::<Vec<_>>();
+        let slot = |b: Binding| match b {
+            Binding::State(k) | Binding::Derivative(k) => k,
+            _ => usize::MAX,
+        };
+        let slots = |f: &dyn Fn(Binding) -> bool| {
+            let mut v: Vec<&Variable> = variables().iter().filter(|v| f(v.binding)).collect();
+            v.sort_by_key(|v| slot(v.binding));
+            v.iter().map(|v| v.value_reference).collect::<Vec<_>>()
+        };
         Table {
             reals: pick(&|v| v.ty == Type::Real && v.causality != Causality::CalculatedParameter),
             integers: pick(&|v| v.ty == Type::Integer),
             booleans: pick(&|v| v.ty == Type::Boolean),
             outputs: pick(&|v| v.causality == Causality::Output),
             inputs: pick(&|v| v.causality == Causality::Input),
+            states: slots(&|b| matches!(b, Binding::State(_))),
+            derivatives: slots(&|b| matches!(b, Binding::Derivative(_))),
         }
     })
 }

@@ -193,9 +193,172 @@ fn call_sequence(dir: &Path) {
             ],
         ),
     ];
-    for (name, ops) in seeds {
+    for (name, ops) in seeds.into_iter().chain(model_exchange_sequences()) {
         write(dir, name, &encode(&ops));
     }
+}
+
+/// Model Exchange: a solver's run with every check, the state round trips,
+/// the calls of the wrong interface or state, wrong lengths and extreme values.
+fn model_exchange_sequences() -> Vec<(&'static str, Vec<Op>)> {
+    let (a, b) = (false, true);
+    let me = |slot| Op::Instantiate { slot, args: Instantiation { fmu_type: FmuType::ModelExchange, ..Default::default() } };
+    let right = Count(0);
+    let state = |k: u8| Pick(0, k);
+    let derivative = |k: u8| Pick(2, k);
+    let nominal_pattern = |scale: f64| States { base: 2, scale: r(scale), entries: vec![] };
+    vec![
+        (
+            "model-exchange-run",
+            vec![
+                me(a),
+                Op::SetReal { slot: a, values: vec![(known("track1.y"), r(1e-3)), (known("track1.curvature"), r(1e-3))], arrays: normal() },
+                Op::GetNominals { slot: a, count: right },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::GetContinuousStates { slot: a, count: right },
+                Op::GetDerivatives { slot: a, count: right },
+                Op::GetEventIndicators { slot: a, ni: 0 },
+                Op::NewDiscreteStates { slot: a, null_info: false },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::EulerSteps { slot: a, h: Step(0, 1e-3), count: 7 },
+                Op::SetContinuousStates { slot: a, x: nominal_pattern(1.0), count: right },
+                Op::DirectionalDerivative {
+                    slot: a,
+                    unknowns: vec![derivative(6), derivative(10), derivative(18), Pick(3, 2), derivative(0)],
+                    knowns: vec![(state(0), r(1.0)), (state(4), r(-2e-3)), (Pick(1, 0), r(1e-3)), (state(11), r(0.5))],
+                    arrays: normal(),
+                },
+                Op::GetFmuState { slot: a, k: false, null_pointer: false },
+                Op::Serialize { slot: a, k: false, size_delta: 0 },
+                Op::EulerSteps { slot: a, h: Step(0, 1e-2), count: 3 },
+                Op::SetFmuState { slot: a, k: false, null_state: false },
+                Op::Deserialize { slot: a, k: true, source: Source::Serialized { index: 0 } },
+                Op::SetFmuState { slot: a, k: true, null_state: false },
+                // A state of Model Exchange's continuous-time mode means nothing to Co-Simulation.
+                Op::Deserialize { slot: b, k: false, source: Source::Serialized { index: 0 } },
+                Op::SetFmuState { slot: b, k: false, null_state: false },
+                Op::EnterEventMode { slot: a },
+                Op::SetReal { slot: a, values: vec![(known("track1.y"), r(2e-3))], arrays: normal() },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::SetTime { slot: a, dt: Step(0, 0.25) },
+                Op::GetDerivatives { slot: a, count: right },
+                Op::CompletedIntegratorStep { slot: a, null_flags: false },
+                Op::Terminate { slot: a },
+                Op::GetDerivatives { slot: a, count: right },
+                Op::Reset { slot: a },
+            ],
+        ),
+        (
+            "model-exchange-layouts",
+            vec![
+                me(b),
+                // The master delays the rear inputs in Model Exchange: refused.
+                Op::SetBoolean { slot: b, values: vec![(known("delayRearInputs"), 1)], arrays: normal() },
+                Op::Reset { slot: b },
+                Op::SetInteger { slot: b, values: vec![(known("lateralLayout"), 6), (known("longitudinalLayout"), 2)], arrays: normal() },
+                Op::SetReal { slot: b, values: vec![(known("ksy"), r(2.92e5)), (known("bsy"), r(6.42e3)), (known("ksx"), r(1e7)), (known("V"), r(35.0))], arrays: normal() },
+                Op::Initialize { slot: b, start: r(2.0) },
+                Op::EnterContinuousTimeMode { slot: b },
+                Op::SetContinuousStates { slot: b, x: States { base: 2, scale: r(3.0), entries: vec![(18, r(-1.0)), (16, r(5.0))] }, count: right },
+                Op::EulerSteps { slot: b, h: Step(0, 5e-4), count: 5 },
+                Op::DirectionalDerivative {
+                    slot: b,
+                    unknowns: (12..19).map(derivative).chain([Pick(3, 7)]).collect(),
+                    knowns: vec![(state(12), r(1.0)), (state(13), r(1.0)), (Pick(1, 1), r(2.0)), (Pick(1, 7), r(1e3))],
+                    arrays: normal(),
+                },
+            ],
+        ),
+        (
+            "model-exchange-illegal-calls",
+            vec![
+                me(b),
+                Op::DoStep { slot: b, current: Current(5, 0.0), h: Step(0, 1e-3), no_set_prior: true },
+                Op::Reset { slot: b },
+                Op::SetContinuousStates { slot: b, x: nominal_pattern(1.0), count: right },
+                Op::Reset { slot: b },
+                Op::SetRealInputDerivatives { slot: b, values: vec![(known("track1.y"), 1, r(0.1))], arrays: normal() },
+                Op::Reset { slot: b },
+                Op::Initialize { slot: b, start: r(0.0) },
+                Op::SetContinuousStates { slot: b, x: nominal_pattern(1.0), count: right },
+                Op::Reset { slot: b },
+                Op::Initialize { slot: b, start: r(0.0) },
+                Op::Terminate { slot: b },
+                Op::Status { slot: b, function: 1, kind: 2, null_value: false },
+                Op::GetRealOutputDerivatives { slot: b, vrs: vec![known("carbody.y")], order: 1 },
+                Op::Reset { slot: b },
+                // Co-Simulation meets Model Exchange's functions.
+                Op::GetNominals { slot: a, count: right },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::GetContinuousStates { slot: a, count: right },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterEventMode { slot: a },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::DirectionalDerivative { slot: a, unknowns: vec![derivative(0)], knowns: vec![(Pick(1, 0), r(1.0))], arrays: normal() },
+            ],
+        ),
+        (
+            "model-exchange-bad-values",
+            vec![
+                me(a),
+                Op::Initialize { slot: a, start: r(-1.0) },
+                Op::NewDiscreteStates { slot: a, null_info: true },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::GetDerivatives { slot: a, count: Count(240) },
+                Op::GetContinuousStates { slot: a, count: Count(250) },
+                Op::GetNominals { slot: a, count: Count(224) },
+                Op::GetEventIndicators { slot: a, ni: 2 },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::SetContinuousStates { slot: a, x: States { base: 0, scale: r(1.0), entries: vec![(3, r(f64::NAN))] }, count: right },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::SetContinuousStates { slot: a, x: States { base: 1, scale: r(0.0), entries: vec![(0, r(1e300)), (18, r(1e300))] }, count: right },
+                Op::SetTime { slot: a, dt: Step(0, f64::NAN) },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::CompletedIntegratorStep { slot: a, null_flags: true },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::DirectionalDerivative { slot: a, unknowns: vec![state(0)], knowns: vec![(derivative(0), r(1.0))], arrays: normal() },
+                Op::Reset { slot: a },
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::DirectionalDerivative { slot: a, unknowns: vec![derivative(0)], knowns: vec![(state(0), r(f64::INFINITY))], arrays: normal() },
+            ],
+        ),
+        (
+            "model-exchange-rms-at-a-tiny-time",
+            vec![
+                me(a),
+                Op::Initialize { slot: a, start: r(0.0) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::SetContinuousStates { slot: a, x: States { base: 1, scale: r(0.0), entries: vec![(18, r(1.0))] }, count: right },
+                // ayRms = sqrt(1 / 5e-324) overflows.
+                Op::SetTime { slot: a, dt: Step(0, 5e-324) },
+                Op::GetDerivatives { slot: a, count: right },
+            ],
+        ),
+        (
+            "model-exchange-time-span-beyond-the-doubles",
+            vec![
+                me(a),
+                Op::Initialize { slot: a, start: r(-f64::MAX) },
+                Op::EnterContinuousTimeMode { slot: a },
+                Op::SetTime { slot: a, dt: Step(0, f64::MAX) },
+                // t - startTime = MAX - (-MAX) overflows.
+                Op::SetTime { slot: a, dt: Step(0, f64::MAX) },
+                Op::GetDerivatives { slot: a, count: right },
+            ],
+        ),
+    ]
 }
 
 /// Small archives: a plausible FMU, and structured entry lists with every trick.

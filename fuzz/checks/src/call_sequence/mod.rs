@@ -2,7 +2,7 @@
 //! on two instances (both freshly instantiated at the start), with arbitrary arguments, in any order (see [`ops`]).
 //!
 //! The host tracks each instance's state with its own model of the standard's
-//! state machine ([`shadow`]) and checks, after every call:
+//! state machines ([`shadow`]) and checks, after every call:
 //! - the status is fmi2OK, fmi2Warning or fmi2Error, never fmi2Fatal (a
 //!   panic inside the FMU) nor Discard/Pending;
 //! - a call the standard does not allow in the state is refused, and a call
@@ -17,11 +17,16 @@
 //! - a state restored with `fmi2SetFMUstate` (directly, or after a round trip
 //!   through serialise / deserialise) gives back exactly the values seen when
 //!   it was taken, and serialising a deserialised state gives the same bytes;
-//!   corrupted or truncated bytes are refused.
+//!   corrupted or truncated bytes are refused;
+//! - Model Exchange instances follow that interface's state machine, and
+//!   their states, derivatives, nominals and directional derivatives are
+//!   checked against the model crate ([`exchange`], [`reference`]).
 
 pub mod ops;
+pub mod reference;
 pub mod shadow;
 
+mod exchange;
 mod run;
 
 pub use run::Run;

@@ -48,6 +48,68 @@ pub enum Op {
     FreeFmuState { slot: Slot, k: StateSlot, null_pointer: bool },
     Serialize { slot: Slot, k: StateSlot, size_delta: i8 },
     Deserialize { slot: Slot, k: StateSlot, source: Source },
+    // Model Exchange (appended: the tags of the calls above stay as they were).
+    EnterEventMode { slot: Slot },
+    NewDiscreteStates { slot: Slot, null_info: bool },
+    EnterContinuousTimeMode { slot: Slot },
+    CompletedIntegratorStep { slot: Slot, null_flags: bool },
+    /// `fmi2SetTime(t + dt)` from the host's time `t`.
+    SetTime { slot: Slot, dt: Step },
+    SetContinuousStates { slot: Slot, x: States, count: Count },
+    GetContinuousStates { slot: Slot, count: Count },
+    GetDerivatives { slot: Slot, count: Count },
+    GetNominals { slot: Slot, count: Count },
+    GetEventIndicators { slot: Slot, ni: u8 },
+    /// `fmi2GetDirectionalDerivative` with unknowns and seeded knowns.
+    DirectionalDerivative { slot: Slot, unknowns: Vec<Pick>, knowns: Vec<(Pick, Real)>, arrays: Arrays },
+    /// A solver's step: set time and states `x + h·ẋ` (explicit Euler), completed step.
+    EulerSteps { slot: Slot, h: Step, count: u8 },
+}
+
+/// Continuous states for `fmi2SetContinuousStates`: a base vector, then up to
+/// eight entries replaced by special values.
+#[derive(Debug, Clone, Default)]
+pub struct States {
+    /// 0: the FMU's states now, 1: zeros, 2: the nominals times a pattern, 3: raw values only.
+    pub base: u8,
+    pub scale: Real,
+    pub entries: Vec<(u8, Real)>,
+}
+
+/// The length argument of an array call: mostly right, sometimes off or with a NULL array.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Count(pub u8);
+
+impl Count {
+    /// `(n, null)` for an interface with `nx` entries.
+    pub fn get(self, nx: usize) -> (usize, bool) {
+        match self.0 {
+            0..=223 => (nx, false),
+            224..=231 => (nx, true),
+            232..=239 => (0, false),
+            240..=247 => (nx - 1, false),
+            _ => (nx + usize::from(self.0 - 247), false),
+        }
+    }
+}
+
+/// A variable for a directional derivative: mostly a state, an input, a state
+/// derivative or an output, sometimes any value reference.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Pick(pub u8, pub u8);
+
+impl Pick {
+    pub fn get(self) -> u32 {
+        let t = crate::table::table();
+        let of = |list: &[u32]| list[usize::from(self.1) % list.len()];
+        match self.0 % 6 {
+            0 => of(&t.states),
+            1 => of(&t.inputs),
+            2 => of(&t.derivatives),
+            3 => of(&t.outputs),
+            _ => Vr(u16::from(self.0) << 8 | u16::from(self.1)).get(),
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -286,7 +348,8 @@ macro_rules! wire_newtype {
         }
     )*};
 }
-wire_newtype!(Category(0), Arrays(0), Vr(0), Real(0, 1), Step(0, 1), Current(0, 1));
+wire_newtype!(Category(0), Arrays(0), Vr(0), Real(0, 1), Step(0, 1), Current(0, 1), Count(0), Pick(0, 1));
+wire_struct!(States { base, scale, entries });
 
 wire_struct!(Instantiation { name, fmu_type, guid, resource, logger, null_functions, logging_on });
 wire_enum!(Name { Plain, Empty, Null, Format, Other { bytes } });
@@ -326,4 +389,16 @@ wire_enum!(Op {
     FreeFmuState { slot, k, null_pointer },
     Serialize { slot, k, size_delta },
     Deserialize { slot, k, source },
+    EnterEventMode { slot },
+    NewDiscreteStates { slot, null_info },
+    EnterContinuousTimeMode { slot },
+    CompletedIntegratorStep { slot, null_flags },
+    SetTime { slot, dt },
+    SetContinuousStates { slot, x, count },
+    GetContinuousStates { slot, count },
+    GetDerivatives { slot, count },
+    GetNominals { slot, count },
+    GetEventIndicators { slot, ni },
+    DirectionalDerivative { slot, unknowns, knowns, arrays },
+    EulerSteps { slot, h, count },
 });

@@ -15,9 +15,9 @@ use crate::state_bytes::{payload, state_code};
 
 /// What the values looked like when a state was taken.
 #[derive(Debug, Clone)]
-struct Capture {
-    st: St,
-    observed: Option<Observed>,
+pub(super) struct Capture {
+    pub(super) st: St,
+    pub(super) observed: Option<Observed>,
 }
 
 #[derive(Debug)]
@@ -38,9 +38,13 @@ struct Blob {
     capture: Capture,
 }
 
-struct Live {
-    inst: Instance,
-    st: St,
+pub(super) struct Live {
+    pub(super) inst: Instance,
+    pub(super) st: St,
+    /// Instantiated for Model Exchange.
+    pub(super) me: bool,
+    /// Model Exchange: the time the host last gave (setup, fmi2SetTime).
+    pub(super) time: f64,
     states: [Saved; 2],
     /// Errors are logged to the journal (recording logger, category on).
     error_log: bool,
@@ -71,21 +75,21 @@ impl Inputs {
 }
 
 impl Live {
-    fn fresh(inst: Instance, recording: bool) -> Live {
-        Live { inst, st: St::Instantiated, states: Default::default(), error_log: true, recording, last: None, inputs: Some(Inputs::start()) }
+    fn fresh(inst: Instance, recording: bool, me: bool) -> Live {
+        Live { inst, st: St::Instantiated, me, time: 0.0, states: Default::default(), error_log: true, recording, last: None, inputs: Some(Inputs::start()) }
     }
 }
 
 /// What a call's outcome must be, when its state allows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Expect {
+pub(super) enum Expect {
     Ok,
     Error,
     Either,
 }
 
 impl Expect {
-    fn ok_if(valid: bool) -> Expect {
+    pub(super) fn ok_if(valid: bool) -> Expect {
         if valid {
             Expect::Ok
         } else {
@@ -95,12 +99,12 @@ impl Expect {
 }
 
 /// The outcome of one checked call.
-struct Outcome {
-    status: fmi2Status,
+pub(super) struct Outcome {
+    pub(super) status: fmi2Status,
     /// What the FMU logged during the call.
-    messages: Vec<crate::host::Message>,
-    before: Option<Observed>,
-    after: Option<Observed>,
+    pub(super) messages: Vec<crate::host::Message>,
+    pub(super) before: Option<Observed>,
+    pub(super) after: Option<Observed>,
 }
 
 pub struct Run {
@@ -116,11 +120,11 @@ impl Run {
     /// Two freshly instantiated instances, so that every input acts at once.
     pub fn new() -> Run {
         let api = Api::linked();
-        let fresh = || Some(Live::fresh(Instance::default_cs(api), true));
+        let fresh = || Some(Live::fresh(Instance::default_cs(api), true, false));
         Run { api, slots: [fresh(), fresh()], blobs: Vec::new() }
     }
 
-    fn live(&mut self, slot: Slot) -> Option<&mut Live> {
+    pub(super) fn live(&mut self, slot: Slot) -> Option<&mut Live> {
         self.slots[usize::from(slot)].as_mut()
     }
 
@@ -138,7 +142,7 @@ impl Run {
 
     /// One FMI call on the instance in `slot`, with every generic invariant
     /// checked; `None` if the slot is empty. `next` is the state after success.
-    fn call(&mut self, slot: Slot, f: F, name: &'static str, expect: Expect, next: Option<St>, body: impl FnOnce(&Instance) -> fmi2Status) -> Option<Outcome> {
+    pub(super) fn call(&mut self, slot: Slot, f: F, name: &'static str, expect: Expect, next: Option<St>, body: impl FnOnce(&Instance) -> fmi2Status) -> Option<Outcome> {
         let live = self.live(slot)?;
         let st = live.st;
         let before = if st.readable() {
@@ -152,7 +156,7 @@ impl Run {
         live.inst.journal.assert_contract();
         let messages = live.inst.journal.take();
         assert!(matches!(status, OK | WARNING | ERROR), "{name} in state {st:?} returned status {status} ({messages:?})");
-        let allowed = f.allowed_in(st);
+        let allowed = f.allowed_in(st, live.me);
         if !allowed {
             assert_eq!(status, ERROR, "{name} is not allowed in state {st:?} but was not refused");
         } else if expect != Expect::Either {
@@ -188,11 +192,6 @@ impl Run {
         live.last = after.clone();
         live.inst.journal.take();
         Some(Outcome { status, messages, before, after })
-    }
-
-    /// The state of `slot` (the host's model).
-    fn st(&self, slot: Slot) -> Option<St> {
-        self.slots[usize::from(slot)].as_ref().map(|l| l.st)
     }
 
     pub fn apply(&mut self, op: &Op) {
@@ -236,6 +235,7 @@ impl Run {
                 if o.is_some_and(|o| o.status == OK) {
                     if let Some(live) = self.live(*slot) {
                         live.inputs = Some(Inputs::start());
+                        live.time = 0.0;
                     }
                 }
             }
@@ -295,6 +295,18 @@ impl Run {
             Op::FreeFmuState { slot, k, null_pointer } => self.free_fmu_state(*slot, *k, *null_pointer),
             Op::Serialize { slot, k, size_delta } => self.serialize(*slot, *k, *size_delta),
             Op::Deserialize { slot, k, source } => self.deserialize(*slot, *k, source),
+            Op::EnterEventMode { .. }
+            | Op::NewDiscreteStates { .. }
+            | Op::EnterContinuousTimeMode { .. }
+            | Op::CompletedIntegratorStep { .. }
+            | Op::SetTime { .. }
+            | Op::SetContinuousStates { .. }
+            | Op::GetContinuousStates { .. }
+            | Op::GetDerivatives { .. }
+            | Op::GetNominals { .. }
+            | Op::GetEventIndicators { .. }
+            | Op::DirectionalDerivative { .. }
+            | Op::EulerSteps { .. } => self.apply_model_exchange(op),
         }
     }
 
@@ -350,12 +362,9 @@ impl Run {
         }
         let args = InstantiateArgs { name, fmu_type, guid: guid_arg, resource_location, logger, logging_on: a.logging_on };
         match Instance::new(self.api, &args) {
-            // The shadow state machine is Co-Simulation's: a Model Exchange
-            // instance (tests/python/test_fmu_model_exchange.py) is only made and freed.
-            Ok(_) if fmu_type == fmi2Type_fmi2ModelExchange => assert!(valid, "fmi2Instantiate accepted invalid arguments {args:?}"),
             Ok(inst) => {
                 assert!(valid, "fmi2Instantiate accepted invalid arguments {args:?}");
-                self.slots[usize::from(slot)] = Some(Live::fresh(inst, logger == LoggerKind::Recording));
+                self.slots[usize::from(slot)] = Some(Live::fresh(inst, logger == LoggerKind::Recording, fmu_type == fmi2Type_fmi2ModelExchange));
             }
             Err(messages) => {
                 assert!(!valid, "fmi2Instantiate refused valid arguments {args:?}: {messages:?}");
@@ -395,22 +404,29 @@ impl Run {
         let stop = stop.map(|s| s.get(u32::MAX));
         let tolerance = tolerance.map(|t| t.get(u32::MAX));
         let valid = start.is_finite() && stop.is_none_or(|s| s >= start);
-        self.call(slot, F::SetupExperiment, "fmi2SetupExperiment", Expect::ok_if(valid), None, |i| {
+        let o = self.call(slot, F::SetupExperiment, "fmi2SetupExperiment", Expect::ok_if(valid), None, |i| {
             // SAFETY: a live instance.
             unsafe { (i.api.setup_experiment)(i.c, i32::from(tolerance.is_some()), tolerance.unwrap_or(0.0), start, i32::from(stop.is_some()), stop.unwrap_or(0.0)) }
-        })
+        })?;
+        if o.status == OK {
+            self.live(slot).expect("still live").time = start;
+        }
+        Some(o)
     }
 
     fn exit_initialization(&mut self, slot: Slot) {
         // Refused only for a vehicle without eigenvalues (restored from raw
         // bytes: parameter sets refuse such a vehicle at once).
-        let st = self.st(slot);
-        let o = self.call(slot, F::ExitInitializationMode, "fmi2ExitInitializationMode", Expect::Either, Some(St::StepComplete), |i| {
+        let Some(live) = self.live(slot) else { return };
+        let (st, me) = (live.st, live.me);
+        // Model Exchange starts in event mode (FMI 2.0, 3.2.3).
+        let next = if me { St::EventMode } else { St::StepComplete };
+        let o = self.call(slot, F::ExitInitializationMode, "fmi2ExitInitializationMode", Expect::Either, Some(next), |i| {
             // SAFETY: a live instance.
             unsafe { (i.api.exit_initialization_mode)(i.c) }
         });
-        if let (Some(o), Some(st)) = (o, st) {
-            if F::ExitInitializationMode.allowed_in(st) && o.status == ERROR {
+        if let Some(o) = o {
+            if F::ExitInitializationMode.allowed_in(st, me) && o.status == ERROR {
                 assert_reason(&o, "fmi2ExitInitializationMode", &["cannot be computed"]);
             }
         }
@@ -445,7 +461,7 @@ impl Run {
         } else {
             Expect::Ok
         };
-        let st = self.st(slot);
+        let st = self.live(slot).map(|l| (l.st, l.me));
         let outcome = self.call(slot, f, name, expect, None, |i| {
             // SAFETY: each non-NULL array holds n elements.
             unsafe {
@@ -457,7 +473,7 @@ impl Run {
             }
         });
         if let Some(o) = outcome {
-            if valid && st.is_some_and(|st| f.allowed_in(st)) && o.status == ERROR {
+            if valid && st.is_some_and(|(st, me)| f.allowed_in(st, me)) && o.status == ERROR {
                 assert_reason(&o, name, &["cannot be computed"]);
             }
             if o.status == OK && ty == Type::Real {
@@ -492,12 +508,14 @@ impl Run {
     }
 
     fn set(&mut self, slot: Slot, ty: Type, values: &[(u32, f64)], arrays: Arrays) {
-        let Some(st) = self.st(slot) else { return };
+        let Some((st, me)) = self.live(slot).map(|l| (l.st, l.me)) else { return };
         let kind = arrays.kind();
         let values: &[(u32, f64)] = if kind == ArrayKind::Empty { &[] } else { values };
         let n = values.len();
         let vrs: Vec<u32> = values.iter().map(|v| v.0).collect();
-        let valid = n == 0 || (kind == ArrayKind::Normal && values.iter().all(|&(vr, v)| settable(vr, ty, v, st)));
+        // In Model Exchange the master delays the rear inputs: the FMU's own delay is refused.
+        let own_delay = |&(vr, v): &(u32, f64)| model_description::by_value_reference(vr).is_some_and(|x| x.binding == Binding::DelayRearInputs) && v as i32 != 0;
+        let valid = n == 0 || (kind == ArrayKind::Normal && values.iter().all(|&(vr, v)| settable(vr, ty, v, st)) && !(me && values.iter().any(own_delay)));
         let vr_ptr = if kind == ArrayKind::NullVr || n == 0 { ptr::null() } else { vrs.as_ptr() };
         let null_values = kind == ArrayKind::NullValues || n == 0;
         let reals: Vec<f64> = values.iter().map(|v| v.1).collect();
@@ -522,7 +540,7 @@ impl Run {
             }
         });
         if let Some(o) = outcome {
-            if valid && F::Set.allowed_in(st) && o.status == ERROR {
+            if valid && F::Set.allowed_in(st, me) && o.status == ERROR {
                 assert_reason(&o, name, &["give no usable model", "beyond what the model can represent"]);
             }
             if o.status != ERROR && ty == Type::Real {
@@ -645,7 +663,10 @@ impl Run {
         let saved = &live.states[usize::from(k)];
         let p = if null_state { ptr::null_mut() } else { saved.ptr };
         let capture = if p.is_null() { None } else { saved.capture.clone() };
-        let o = self.call(slot, F::FmuState, "fmi2SetFMUstate", Expect::ok_if(!p.is_null()), capture.as_ref().map(|c| c.st), |i| {
+        // A state of the other interface's state machine (event mode into Co-Simulation,
+        // stepComplete into Model Exchange) has no meaning here: refused.
+        let foreign = capture.as_ref().is_some_and(|c| c.st.model_exchange().is_some_and(|me| me != live.me));
+        let o = self.call(slot, F::FmuState, "fmi2SetFMUstate", Expect::ok_if(!p.is_null() && !foreign), capture.as_ref().map(|c| c.st), |i| {
             // SAFETY: NULL (refused) or a state this FMU made and has not freed.
             unsafe { (i.api.set_fmu_state)(i.c, p) }
         });
@@ -769,7 +790,7 @@ impl Run {
 /// A valid call that was refused names one of `reasons` in its error message,
 /// when there is one: the host may have switched the error category off and
 /// left others (call tracing) on.
-fn assert_reason(o: &Outcome, name: &str, reasons: &[&str]) {
+pub(super) fn assert_reason(o: &Outcome, name: &str, reasons: &[&str]) {
     let mut errors = o.messages.iter().filter(|m| m.status != OK).peekable();
     assert!(
         errors.peek().is_none() || errors.any(|m| reasons.iter().any(|r| m.text.contains(r))),
