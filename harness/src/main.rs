@@ -22,7 +22,24 @@ impl log::Log for StderrLog {
     fn flush(&self) {}
 }
 
+/// A reader that went away (`railsim optimise … | head`) ends the process as
+/// it ends `cat` or `grep`: killed by SIGPIPE at the next write, quietly.
+/// Rust ignores SIGPIPE, so without this every `println!` after the reader
+/// left panicked with "failed printing to stdout: Broken pipe".
+#[cfg(unix)]
+fn die_quietly_on_a_closed_pipe() {
+    // SAFETY: restoring a signal's default disposition at the start of main,
+    // before any thread exists; no handler runs Rust code.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(not(unix))]
+fn die_quietly_on_a_closed_pipe() {}
+
 fn main() -> ExitCode {
+    die_quietly_on_a_closed_pipe();
     railsim::fmi::log::install(Some(Box::new(StderrLog)), log::LevelFilter::Warn).ok();
     let cli = match railsim::cli::Cli::try_parse() {
         Ok(c) => c,
