@@ -10,6 +10,7 @@ mod output;
 mod progress;
 mod run;
 mod study;
+mod study_track;
 mod system;
 mod track;
 

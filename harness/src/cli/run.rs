@@ -60,6 +60,12 @@ pub fn live_warnings() -> bool {
     LIVE_WARNINGS.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// No live FMU warnings from now on: `run` reports them itself; `optimise
+/// --method time` runs hundreds of candidates, each screened for stability.
+pub fn silence_live_warnings() {
+    LIVE_WARNINGS.store(false, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// The run's warnings for stderr, once each: for an unstable vehicle,
 /// railsim's own verdict replaces the vehicle FMU's warning at initialisation
 /// (and the importer's echo of its status), which say the same with every digit.
@@ -88,7 +94,7 @@ fn unstable_mark(summary: &serde_json::Value) -> &'static str {
 }
 
 pub fn execute(args: Args) -> Result<(), Failure> {
-    LIVE_WARNINGS.store(false, std::sync::atomic::Ordering::Relaxed);
+    silence_live_warnings();
     let scenarios = args.scenarios.iter().map(|p| Scenario::read(p).map_err(|e| Failure::bad_input(e.to_string()))).collect::<Result<Vec<_>, _>>()?;
     let mut fmus: HashMap<PathBuf, Fmu> = HashMap::new();
     let mut jobs = Vec::new();

@@ -8,27 +8,30 @@ use railvehicle::{LateralLayout, LongitudinalLayout, Param, Parameters};
 
 use crate::fmi::Fmu;
 use crate::reproduce::{self, figures, report, steady_tgamma, Options, OPERATING_SPEED};
-use crate::run::{write_atomically, write_json, RearDelay, Scenario, Stop, Track, Value};
-use crate::study::{layout_table, Bounds, LayoutTable, SearchSpace, OptimiseOptions, Screen, SearchOptions, SpectralJ5, StabilityConstraint, DEFAULT_SPEED_STEP};
+use crate::run::{write_atomically, write_json, Track};
+use crate::reproduce::{CURVE_CANT, CURVE_RADIUS};
+use crate::study::{layout_table, Bounds, Criterion, LayoutTable, Measure, OptimiseOptions, Screen, SearchOptions, SearchSpace, SpectralJ5, SpectralMeasures, StabilityConstraint, TimeDomain, BOUND_TOLERANCE, DEFAULT_SPEED_STEP};
 use crate::track::{Spectrum, StandIn, TrackSpectrum, Waveband, STAND_INS};
 
 use super::output::prepare_dir;
+use super::study_track;
 use super::progress::{multi, Progress};
 use super::{default_fmu, Failure};
 
-/// How J5 is evaluated.
+/// How the objective is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
     /// The frequency response integrated against the track's PSD (steady state, exact to 1e-7).
     Spectral,
-    /// A time-domain run of the FMU over the stand-in's 5 km record.
+    /// A time-domain run of the FMU over the track (a stand-in's 5 km record, a record file, a line).
     Time,
 }
 
 #[derive(Debug, clap::Args)]
 pub struct OptimiseArgs {
-    /// Stand-in track: track110 or track160.
-    #[arg(long, default_value = "track110")]
+    /// Stand-in track (track110, track160), or a track file for --method time: a record CSV
+    /// (curvature/radius/cant columns make it a line), a JSON track object or scenario (straight or line).
+    #[arg(long, default_value = "track110", value_name = "NAME|FILE")]
     track: String,
     /// Instead of a stand-in, a track spectrum (spectral J5): paper, erri-low, erri-high, fra1 … fra6.
     #[arg(long, conflicts_with = "track")]
@@ -48,9 +51,20 @@ pub struct OptimiseArgs {
     /// Longitudinal layout: 1 (Kx || csx, csx fixed) or 2 (Hall-Bush, ksx and csx optimised).
     #[arg(long, default_value_t = 1)]
     longitudinal: i64,
-    /// How J5 is evaluated: spectral (seconds) or time (FMU runs, minutes).
+    /// How the objective is evaluated: spectral (seconds) or time (FMU runs, minutes).
     #[arg(long, value_enum, default_value_t = Method::Spectral)]
     method: Method,
+    /// What to minimise: j5, en12299 (Wd-weighted RMS carbody.ay), tgamma (spectral: steady in the
+    /// curve of --radius/--cant; time: max |Tgamma| of the run), or a sum such as 0.7*j5+0.3*tgamma
+    /// (each term divided by the baseline vehicle's value).
+    #[arg(long, default_value = "j5", value_name = "EXPR")]
+    objective: String,
+    /// With --objective tgamma (spectral): the curve's radius [m] (< 0: the mirror curve).
+    #[arg(long, default_value_t = CURVE_RADIUS, allow_negative_numbers = true)]
+    radius: f64,
+    /// With --objective tgamma (spectral): the curve's cant [rad].
+    #[arg(long, default_value_t = CURVE_CANT, allow_negative_numbers = true)]
+    cant: f64,
     /// Constraint: stable at every speed FROM to TO [m/s] (grid at most STEP apart, default 0.5), e.g. 5:45.
     #[arg(long, value_name = "FROM:TO[:STEP]")]
     stable_speeds: Option<String>,
@@ -98,8 +112,9 @@ pub enum SweepCommand {
 
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
-    /// Stand-in track: track110 or track160.
-    #[arg(long, default_value = "track110")]
+    /// Stand-in track (track110, track160), or a track file for --method time: a record CSV
+    /// (curvature/radius/cant columns make it a line), a JSON track object or scenario (straight or line).
+    #[arg(long, default_value = "track110", value_name = "NAME|FILE")]
     track: String,
     /// Fewer points and starts (about 1 % resolution), for a quick look.
     #[arg(long)]
@@ -118,31 +133,14 @@ fn standin(name: &str) -> Result<&'static StandIn, Failure> {
 
 /// J5 of a vehicle from a time-domain FMU run over a stand-in's record.
 fn time_domain_j5(fmu: &Fmu, track: &StandIn, p: &Parameters) -> Result<f64, Failure> {
+    standin_run(fmu, track)?.j5(p).map_err(|e| Failure::run(e.to_string()))
+}
+
+/// Time-domain runs over a stand-in's whole record.
+fn standin_run(fmu: &Fmu, track: &StandIn) -> Result<TimeDomain, Failure> {
     let record = std::sync::Arc::new(track.record().map_err(|e| Failure::run(e.to_string()))?);
-    let parameters = railvehicle::Param::ALL
-        .iter()
-        .filter(|&&q| q != Param::V && p.get(q) != Parameters::default().get(q))
-        .map(|&q| (q.name().to_string(), Value::Number(p.get(q))))
-        .collect();
-    let scenario = Scenario {
-        name: format!("j5-{}", std::thread::current().name().unwrap_or("worker")),
-        fmu: None,
-        speed: Some(p.speed()),
-        offset: 0.0,
-        parameters,
-        track: Some(Track::Straight { record, start: 0.0, source: track.name.into() }),
-        inputs: Vec::new(),
-        step: Some(1e-3),
-        stop: Some(Stop::Distance(track.synthesis.length)),
-        outputs: Some(vec!["carbody.ayRms".into()]),
-        rear_delay: RearDelay::Harness,
-        input_derivatives: Some(true),
-        assess: None,
-        warnings: Vec::new(),
-        written: Default::default(),
-    };
-    let o = crate::session::run(&scenario, fmu, &mut |_, _| {})?;
-    o.recording.last("carbody.ayRms").ok_or_else(|| Failure::run("no carbody.ayRms recorded"))
+    let track_run = Track::Straight { record, start: 0.0, source: track.name.into() };
+    Ok(TimeDomain { fmu: fmu.clone(), track: track_run, distance: Some(track.synthesis.length) })
 }
 
 /// The stability constraint of `--stable-speeds FROM:TO[:STEP]` and `--min-damping RATIO`.
@@ -167,8 +165,10 @@ pub fn stability_constraint(speeds: Option<&str>, min_damping: Option<f64>) -> R
     Ok(Some(c))
 }
 
-/// Which constraints bind at each optimum, as text and as JSON.
-fn constraint_report(table: &LayoutTable, stability: Option<&StabilityConstraint>, max_tgamma: Option<f64>) -> (String, serde_json::Value) {
+/// Which constraints bind at each optimum, as text and as JSON: the
+/// stability and Tγ constraints if given, and always the parameter bounds
+/// (`--bounds` or the default search ranges).
+fn constraint_report(table: &LayoutTable, stability: Option<&StabilityConstraint>, max_tgamma: Option<f64>, bounds: &Bounds) -> (String, serde_json::Value) {
     let mut text = String::new();
     if let Some(c) = stability {
         text.push_str(&format!("constraint: stable from {} to {} m/s with damping ratio >= {} (grid {} speeds)\n", c.from, c.to, c.min_damping, c.speeds().len()));
@@ -176,31 +176,44 @@ fn constraint_report(table: &LayoutTable, stability: Option<&StabilityConstraint
     if let Some(t) = max_tgamma {
         text.push_str(&format!("constraint: steady mean Tgamma in the paper's curve <= {t} N\n"));
     }
+    let own: Vec<&str> = bounds.0.iter().map(|d| d.param.name()).collect();
+    let source = if own.is_empty() { "the default search ranges".to_string() } else { format!("--bounds for {}, else the default search ranges", own.join(", ")) };
+    text.push_str(&format!("constraint: parameter bounds from {source}; a bound binds within {BOUND_TOLERANCE} of it (0 and inf: exactly)\n"));
     let state = |binds: bool| if binds { "binds" } else { "inactive" };
     let mut rows = Vec::new();
     for row in &table.rows {
-        let mut line = format!("  {:<4}", row.lateral.to_string());
+        let mut parts = Vec::new();
         let mut json = serde_json::json!({ "lateral": row.lateral.to_string(), "longitudinal": row.longitudinal.to_string() });
         if let Some(c) = stability {
             let (d, v) = c.margin(&row.params).map_or((f64::NAN, f64::NAN), |m| (m.damping, m.speed));
             let binds = c.binds(&row.params, BINDING_TOLERANCE);
-            line.push_str(&format!(" least damping ratio {d:.4} at {v} m/s: {}", state(binds)));
+            parts.push(format!("least damping ratio {d:.4} at {v} m/s: {}", state(binds)));
             json["stability"] = serde_json::json!({ "leastDampingRatio": d, "atSpeed": v, "binds": binds });
         }
         if let Some(limit) = max_tgamma {
             let t = steady_tgamma(&row.params);
             let binds = t >= limit * (1.0 - TGAMMA_BINDING_TOLERANCE);
-            let sep = if stability.is_some() { ";" } else { "" };
-            line.push_str(&format!("{sep} steady Tgamma {t:.4} N: {}", state(binds)));
+            parts.push(format!("steady Tgamma {t:.4} N: {}", state(binds)));
             json["tgamma"] = serde_json::json!({ "value": t, "binds": binds });
         }
-        text.push_str(&line);
-        text.push('\n');
+        let binding: Vec<String> = row.binding_bounds.iter().map(|b| b.to_string()).collect();
+        parts.push(if binding.is_empty() { "no bound binds".to_string() } else { format!("bounds binding: {}", binding.join(", ")) });
+        json["bounds"] = serde_json::json!(row
+            .binding_bounds
+            .iter()
+            .map(|b| {
+                let mut j = b.to_json();
+                j["fromFile"] = serde_json::json!(own.contains(&b.param.name()));
+                j
+            })
+            .collect::<Vec<_>>());
+        text.push_str(&format!("  {:<4} {}\n", row.lateral.to_string(), parts.join("; ")));
         rows.push(json);
     }
     let json = serde_json::json!({
         "stability": stability.map(|c| serde_json::json!({ "from": c.from, "to": c.to, "step": c.step, "minDamping": c.min_damping })),
         "maxTgamma": max_tgamma,
+        "boundTolerance": BOUND_TOLERANCE,
         "optima": rows,
     });
     (text, json)
@@ -246,12 +259,66 @@ fn spectrum_track(name: Option<&str>, band: Option<&str>) -> Result<Option<Track
     Ok(Some(TrackSpectrum::new(spectrum, band)))
 }
 
+/// The objective's cost of a vehicle from its measures (`None`: no cost,
+/// e.g. unstable); weight-0 terms are not evaluated.
+fn criterion_cost(criterion: &Criterion, baseline: &[f64], measure: impl Fn(Measure) -> Option<f64>) -> f64 {
+    let mut values = Vec::with_capacity(criterion.terms.len());
+    for &(w, m) in &criterion.terms {
+        match (w, measure(m)) {
+            (0.0, _) => values.push(f64::NAN),
+            (_, Some(v)) if v.is_finite() => values.push(v),
+            _ => return f64::INFINITY,
+        }
+    }
+    criterion.combine(&values, baseline)
+}
+
+/// The baseline's measures that a sum's terms are divided by (every one
+/// must be finite and > 0), in term order; empty for a single measure.
+fn normalisation(criterion: &Criterion, measure: impl Fn(Measure) -> Option<f64>) -> Result<Vec<(Measure, f64)>, Failure> {
+    if criterion.single().is_some() {
+        return Ok(Vec::new());
+    }
+    criterion
+        .terms
+        .iter()
+        .map(|&(_, m)| match measure(m) {
+            Some(v) if v.is_finite() && v > 0.0 => Ok((m, v)),
+            other => Err(Failure::run(format!("--objective {}: the baseline vehicle's {m} is {other:?}: a term cannot be divided by it", criterion.text))),
+        })
+        .collect()
+}
+
+/// The curve of the spectral Tγ measure, checked.
+fn tgamma_curve(a: &OptimiseArgs) -> Result<(f64, f64), Failure> {
+    if !(a.radius.is_finite() && a.radius != 0.0) {
+        return Err(Failure::bad_input(format!("--radius {}: allowed is a finite radius [m] other than 0 (< 0: the mirror curve)", a.radius)));
+    }
+    let max = crate::track::line::MAX_CANT;
+    if !(a.cant.is_finite() && a.cant.abs() <= max) {
+        return Err(Failure::bad_input(format!("--cant {}: allowed is an angle [rad] of at most {max} in magnitude", a.cant)));
+    }
+    let moved = a.radius != CURVE_RADIUS || a.cant != CURVE_CANT;
+    if moved && a.method == Method::Time {
+        return Err(Failure::bad_input("--radius/--cant: the steady curve is for --method spectral; with --method time give a line with its curves as --track FILE"));
+    }
+    Ok((a.radius, a.cant))
+}
+
+/// How the objective's measures are evaluated.
+enum Evaluation {
+    Spectral(TrackSpectrum),
+    Time(TimeDomain),
+}
+
 pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
-    let track = standin(&a.track)?;
+    let track = study_track::resolve(&a.track)?;
     let own_spectrum = spectrum_track(a.spectrum.as_deref(), a.band.as_deref())?;
     if own_spectrum.is_some() && a.method == Method::Time {
-        return Err(Failure::bad_input("--method time: needs a stand-in --track (its record); with --spectrum allowed is --method spectral"));
+        return Err(Failure::bad_input("--method time: needs a stand-in --track (its record) or a track file; with --spectrum allowed is --method spectral"));
     }
+    let criterion = Criterion::parse(&a.objective).map_err(|e| Failure::bad_input(format!("--objective {}: {e}", a.objective)))?;
+    let curve = tgamma_curve(&a)?;
     let constraint = stability_constraint(a.stable_speeds.as_deref(), a.min_damping)?;
     if let Some(t) = a.max_tgamma.filter(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(Failure::bad_input(format!("--max-tgamma {t}: allowed is a finite wear number > 0 [N]")));
@@ -267,9 +334,24 @@ pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
         .and_then(|p| p.with(Param::Kx, a.kx))
         .map_err(|e| Failure::bad_input(e.to_string()))?;
     let bounds = read_bounds(a.bounds.as_deref(), &base, &layouts, lx)?;
+    // Everything checked (the FMU opened, the stand-in's record made) before anything is written.
+    let evaluation = match (a.method, &track) {
+        (Method::Spectral, study_track::OptimiseTrack::StandIn(s)) => Evaluation::Spectral(own_spectrum.unwrap_or(s.spectrum)),
+        (Method::Spectral, study_track::OptimiseTrack::File { file, .. }) => {
+            return Err(Failure::bad_input(format!("--track {file}: a track file is run in the time domain: allowed with it is --method time (the spectral method needs a spectrum: a stand-in or --spectrum)")))
+        }
+        (Method::Time, t) => {
+            super::run::silence_live_warnings();
+            let fmu = Fmu::open(a.fmu.clone().unwrap_or_else(default_fmu))?;
+            Evaluation::Time(match t {
+                study_track::OptimiseTrack::StandIn(s) => standin_run(&fmu, s)?,
+                study_track::OptimiseTrack::File { track, .. } => TimeDomain { fmu, track: track.clone(), distance: None },
+            })
+        }
+    };
     prepare_dir(&a.out)?;
     let search = if a.quick || a.method == Method::Time { SearchOptions::quick() } else { SearchOptions::default() };
-    let spectral = SpectralJ5::new(own_spectrum.unwrap_or(track.spectrum));
+    let baseline = base.clone().with_layouts(LateralLayout::Ly1, LongitudinalLayout::Lx1);
     let bars = multi();
     let bar = Mutex::new(Progress::new(&bars, "optimise"));
     bar.lock().expect("no panic while locked").update(0, layouts.len());
@@ -278,35 +360,55 @@ pub fn optimise(a: OptimiseArgs) -> Result<(), Failure> {
         let d = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         bar.lock().expect("no panic while locked").update(d, layouts.len());
     };
-    let table = match a.method {
-        Method::Spectral => {
-            let options = OptimiseOptions { search, screen: Screen::ByObjective, stability: constraint, max_tgamma: a.max_tgamma, bounds: bounds.clone(), ..OptimiseOptions::default() };
-            layout_table(&base, &layouts, lx, &|p: &Parameters| spectral.cost(p), &options, &on_done)
+    let options = OptimiseOptions { search, stability: constraint, max_tgamma: a.max_tgamma, bounds: bounds.clone(), ..OptimiseOptions::default() };
+    let (table, normalised_by) = match evaluation {
+        Evaluation::Spectral(spectrum) => {
+            let spectral = SpectralMeasures { j5: SpectralJ5::new(spectrum), curve };
+            let measure = |p: &Parameters, m: Measure| Some(spectral.measure(p, m)).filter(|v| !v.is_nan());
+            let by = normalisation(&criterion, |m| measure(&baseline, m))?;
+            let norm: Vec<f64> = by.iter().map(|(_, v)| *v).collect();
+            // The spectral measures reject unstable vehicles themselves.
+            let options = OptimiseOptions { screen: Screen::ByObjective, ..options };
+            (layout_table(&base, &layouts, lx, &|p: &Parameters| criterion_cost(&criterion, &norm, |m| measure(p, m)), &options, &on_done), by)
         }
-        Method::Time => {
-            let fmu = Fmu::open(a.fmu.clone().unwrap_or_else(default_fmu))?;
-            let options = OptimiseOptions { search, screen: Screen::Eigenvalues, stability: constraint, max_tgamma: a.max_tgamma, bounds, ..OptimiseOptions::default() };
-            layout_table(&base, &layouts, lx, &|p: &Parameters| time_domain_j5(&fmu, track, p).unwrap_or(f64::INFINITY), &options, &on_done)
+        Evaluation::Time(runs) => {
+            let by = if criterion.single().is_some() {
+                Vec::new()
+            } else {
+                let m = runs.measures(&baseline).map_err(|e| Failure::run(format!("the baseline vehicle's run: {e}")))?;
+                normalisation(&criterion, |x| Some(m.get(x)))?
+            };
+            let norm: Vec<f64> = by.iter().map(|(_, v)| *v).collect();
+            let cost = |p: &Parameters| -> f64 {
+                if criterion.single() == Some(Measure::J5) {
+                    // Only the running RMS recorded: the cheapest run.
+                    return runs.j5(p).unwrap_or(f64::INFINITY);
+                }
+                runs.measures(p).map_or(f64::INFINITY, |m| criterion_cost(&criterion, &norm, |x| Some(m.get(x))))
+            };
+            let options = OptimiseOptions { screen: Screen::Eigenvalues, ..options };
+            (layout_table(&base, &layouts, lx, &cost, &options, &on_done), by)
         }
-    }
-    .map_err(|e| Failure::run(e.to_string()))?;
+    };
+    let mut table = table.map_err(|e| Failure::run(e.to_string()))?;
+    table.objective = criterion;
+    table.normalised_by = normalised_by;
     bar.lock().expect("no panic while locked").finish();
     let text = table.to_text();
     print!("{text}");
+    if let study_track::OptimiseTrack::File { file, .. } = &track {
+        println!("track: {file} (time-domain FMU runs at {} m/s)", a.speed);
+    }
     if a.quick || a.method == Method::Time {
         println!("{QUICK_WARNING}");
     }
     write_atomically(&a.out.join("table.txt"), |w| std::io::Write::write_all(w, text.as_bytes())).map_err(|e| Failure::run(e.to_string()))?;
     write_atomically(&a.out.join("table.csv"), |w| std::io::Write::write_all(w, table.to_csv().as_bytes())).map_err(|e| Failure::run(e.to_string()))?;
     write_json(&a.out.join("table.json"), &table.to_json()).map_err(|e| Failure::run(e.to_string()))?;
-    if constraint.is_some() || a.max_tgamma.is_some() {
-        let (text, json) = constraint_report(&table, constraint.as_ref(), a.max_tgamma);
-        print!("{text}");
-        write_json(&a.out.join("constraints.json"), &json).map_err(|e| Failure::run(e.to_string()))?;
-        println!("wrote table.txt, table.csv, table.json, constraints.json under {}", a.out.display());
-    } else {
-        println!("wrote table.txt, table.csv, table.json under {}", a.out.display());
-    }
+    let (text, json) = constraint_report(&table, constraint.as_ref(), a.max_tgamma, &bounds);
+    print!("{text}");
+    write_json(&a.out.join("constraints.json"), &json).map_err(|e| Failure::run(e.to_string()))?;
+    println!("wrote table.txt, table.csv, table.json, constraints.json under {}", a.out.display());
     Ok(())
 }
 

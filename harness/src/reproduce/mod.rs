@@ -162,8 +162,14 @@ fn values_by_name(values: &[(Param, f64)]) -> Vec<(String, Option<f64>)> {
 
 /// The steady mean Tγ in the paper's curve, solved directly (layout-independent).
 pub fn steady_tgamma(p: &Parameters) -> f64 {
+    steady_tgamma_in(p, CURVE_RADIUS, CURVE_CANT)
+}
+
+/// The steady mean Tγ [N] in a curve of `radius` [m] (< 0: the mirror curve)
+/// and `cant` [rad] at the vehicle's speed; NaN if there is no steady state.
+pub fn steady_tgamma_in(p: &Parameters, radius: f64, cant: f64) -> f64 {
     let vehicle = Vehicle::new(p);
-    let u = Inputs::uniform(Track { y: 0.0, curvature: 1.0 / CURVE_RADIUS, cant: CURVE_CANT });
+    let u = Inputs::uniform(Track { y: 0.0, curvature: 1.0 / radius, cant });
     match steady_state(&vehicle, &u) {
         Ok(x) => vehicle.outputs(&x, &u).tgamma,
         Err(_) => f64::NAN,

@@ -8,7 +8,10 @@
 //!   from one sample per basin, then refinement of the best;
 //! - [`bounds`]: search ranges of one's own (`--bounds FILE`);
 //! - [`constraint`]: stability with a minimum damping ratio over a speed range;
-//! - [`objective`]: J5 from the frequency response on a track spectrum;
+//! - [`criterion`]: what `--objective` minimises (J5, EN 12299, Tγ, weighted sums);
+//! - [`objective`]: J5 and the EN 12299 comfort from the frequency response on a track spectrum;
+//! - [`time_domain`]: the same measures from an FMU run on any track (record, line);
+//! - [`binding`]: which parameter bounds an optimum sits on;
 //! - [`optimise`]: one layout (with a stability screen), or several in parallel;
 //! - [`table`]: the paper's table as text, CSV and JSON.
 //!
@@ -24,17 +27,23 @@
 //! print!("{}", table.to_text());
 //! ```
 
+pub mod binding;
 pub mod bounds;
 pub mod constraint;
+pub mod criterion;
 pub mod objective;
 pub mod optimise;
 pub mod search;
 pub mod space;
 pub mod table;
+pub mod time_domain;
 
+pub use binding::{binding_bounds, BindingBound, End, BOUND_TOLERANCE};
 pub use bounds::Bounds;
+pub use criterion::{Criterion, Measure};
 pub use constraint::{least_damping_ratio, ConstraintError, DampingMargin, StabilityConstraint, DEFAULT_SPEED_STEP};
-pub use objective::SpectralJ5;
+pub use objective::{SpectralJ5, SpectralMeasures};
+pub use time_domain::{RunMeasures, TimeDomain};
 pub use optimise::{optimise, optimise_all, screened_cost, OptimiseOptions, Optimum, Screen, StudyError};
 pub use search::{minimise, Minimum, SearchOptions};
 pub use space::{Dimension, Scale, SearchSpace, SpaceError};

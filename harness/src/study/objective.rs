@@ -8,8 +8,12 @@
 //! run on a record synthesised from the same spectrum converges to it.
 
 use railvehicle::spectral::{Accuracy, FrequencyResponse, SpectralError};
+use railvehicle::stability::{max_real_eigenvalue, INSTABILITY_THRESHOLD};
 use railvehicle::{Parameters, Vehicle};
 
+use super::criterion::Measure;
+use crate::comfort::wd::wd_gain;
+use crate::reproduce::steady_tgamma_in;
 use crate::track::TrackSpectrum;
 
 /// J5 of a vehicle on a band-limited track spectrum.
@@ -43,5 +47,47 @@ impl SpectralJ5 {
     /// eigenvalues), so an optimisation with it can skip the separate screen.
     pub fn cost(&self, p: &Parameters) -> f64 {
         self.j5(p).unwrap_or(f64::INFINITY)
+    }
+}
+
+impl SpectralJ5 {
+    /// The EN 12299 lateral comfort [m/s²]: the RMS of `carbody.ay` weighted
+    /// with `W_d` (ISO 2631-1, the filter of [`crate::comfort::wd`]), from
+    /// the same frequency response with the PSD times `|W_d(f)|²`.
+    pub fn wd_rms(&self, p: &Parameters) -> Result<f64, SpectralError> {
+        let vehicle = Vehicle::new(p);
+        let response = FrequencyResponse::carbody_acceleration(&vehicle)?;
+        let v = p.speed();
+        let (f_lo, f_hi) = self.track.band.time_frequencies(v);
+        let spectrum = self.track.spectrum;
+        let psd = |f: f64| spectrum.time_density(f, v) * wd_gain(f).powi(2);
+        Ok(response.mean_square(psd, f_lo, f_hi, &self.accuracy)?.rms())
+    }
+}
+
+/// The measures of [`super::criterion::Measure`] without a time-domain run:
+/// J5 and the EN 12299 comfort on a track spectrum, Tγ steady in a curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectralMeasures {
+    pub j5: SpectralJ5,
+    /// The curve of the Tγ measure: radius [m], cant [rad].
+    pub curve: (f64, f64),
+}
+
+impl SpectralMeasures {
+    /// The measure of `p`; NaN (no cost) for an unstable vehicle or one without a steady curving state.
+    pub fn measure(&self, p: &Parameters, m: Measure) -> f64 {
+        let value = match m {
+            Measure::J5 => self.j5.j5(p),
+            Measure::En12299 => self.j5.wd_rms(p),
+            Measure::Tgamma => {
+                // Steady Tγ exists for an unstable vehicle too: screen it, as the other measures do.
+                return match max_real_eigenvalue(&Vehicle::new(p)) {
+                    Ok(l) if l <= INSTABILITY_THRESHOLD => steady_tgamma_in(p, self.curve.0, self.curve.1),
+                    _ => f64::NAN,
+                };
+            }
+        };
+        value.unwrap_or(f64::NAN)
     }
 }

@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use railvehicle::stability::{max_real_eigenvalue, INSTABILITY_THRESHOLD};
 use railvehicle::{LateralLayout, LongitudinalLayout, Param, Parameters, Vehicle};
 
+use super::binding::{binding_bounds, BindingBound};
 use super::constraint::StabilityConstraint;
 use super::search::{minimise, SearchOptions, PENALTY};
 use super::space::{Scale, SearchSpace, SpaceError};
@@ -86,6 +87,9 @@ pub struct Optimum {
     /// (not on `0` of an inerter or `∞` of a series element, which are
     /// physical limits): the range may be too narrow.
     pub at_range_end: Vec<Param>,
+    /// Every end of a search range (default or `--bounds`, physical ends
+    /// included) that the optimum sits on.
+    pub binding_bounds: Vec<BindingBound>,
 }
 
 /// Why an optimisation has no result.
@@ -195,10 +199,12 @@ pub fn optimise(
         })
         .map(|(d, _)| d.param)
         .collect();
+    let values = space.values(&m.x);
     Ok(Optimum {
         lateral,
         longitudinal,
-        values: space.values(&m.x),
+        binding_bounds: binding_bounds(space.dims(), &values),
+        values,
         params,
         j5: m.cost,
         evaluations: m.evaluations,

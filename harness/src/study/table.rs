@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use railvehicle::{LateralLayout, LongitudinalLayout, Param, Parameters};
 use serde_json::{json, Value};
 
+use super::criterion::{Criterion, Measure};
 use super::optimise::{optimise_all, screened_cost, OptimiseOptions, Optimum, StudyError};
 use super::space::SearchSpace;
 
@@ -21,6 +22,10 @@ pub struct LayoutTable {
     pub rows: Vec<Optimum>,
     /// Wall time of the whole table (the layouts run in parallel).
     pub wall_time: Duration,
+    /// What `baseline_j5` and the rows' `j5` are: J5 unless the caller says otherwise.
+    pub objective: Criterion,
+    /// The baseline's measures that a weighted sum's terms are divided by (empty: a single measure).
+    pub normalised_by: Vec<(Measure, f64)>,
 }
 
 /// Optimises each of `layouts` (with `longitudinal`) over `base` and
@@ -51,7 +56,7 @@ where
         })
         .collect::<Result<Vec<_>, _>>()?;
     let rows = optimise_all(&spaces, objective, options, on_done).into_iter().collect::<Result<Vec<_>, _>>()?;
-    Ok(LayoutTable { baseline, baseline_j5, rows, wall_time: start.elapsed() })
+    Ok(LayoutTable { baseline, baseline_j5, rows, wall_time: start.elapsed(), objective: Criterion::j5(), normalised_by: Vec::new() })
 }
 
 /// `1.51e4`, `inf` for a rigid element, `0` for none.
@@ -98,16 +103,26 @@ impl LayoutTable {
     pub fn to_text(&self) -> String {
         let v = self.baseline.speed();
         let mut s = String::new();
-        let _ = writeln!(s, "Optimised J5 at V = {v} m/s, Ky = {}", format_value(self.baseline.get(Param::Ky)));
+        let (name, unit) = match self.objective.single() {
+            Some(Measure::J5) => ("J5".to_string(), "m/s²"),
+            Some(m) => (m.name().to_string(), m.unit()),
+            None => ("objective".to_string(), ""),
+        };
+        let _ = writeln!(s, "Optimised {name} at V = {v} m/s, Ky = {}", format_value(self.baseline.get(Param::Ky)));
+        if !self.normalised_by.is_empty() {
+            let by: Vec<String> = self.normalised_by.iter().map(|(m, b)| format!("{m} = {b:.4} {}", m.unit())).collect();
+            let _ = writeln!(s, "Objective: {}, each term divided by the baseline vehicle's value ({})", self.objective.text, by.join(", "));
+        }
         let _ = writeln!(
             s,
-            "Baseline: default Ly1/Lx1 vehicle ({}), J5 = {:.4} m/s²",
+            "Baseline: default Ly1/Lx1 vehicle ({}), {name} = {:.4} {unit}",
             format_values(&self.baseline_values()),
             self.baseline_j5
         );
         let _ = writeln!(s);
+        let column = if unit.is_empty() { name.clone() } else { format!("{name} ({unit})") };
         let _ =
-            writeln!(s, "{:<8} {:>9} {:>10}  Parameter values (N/m, N.s/m, kg)", "Layout", "J5 (m/s²)", "Reduction%");
+            writeln!(s, "{:<8} {:>9} {:>10}  Parameter values (N/m, N.s/m, kg)", "Layout", column, "Reduction%");
         for r in &self.rows {
             let name = if r.longitudinal == LongitudinalLayout::Lx1 {
                 r.lateral.to_string()
@@ -120,6 +135,9 @@ impl LayoutTable {
                     "at search-range end: {}",
                     r.at_range_end.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
                 ));
+            }
+            if !r.binding_bounds.is_empty() {
+                notes.push(format!("bounds binding: {}", r.binding_bounds.iter().map(|b| b.to_string()).collect::<Vec<_>>().join(", ")));
             }
             if !r.converged {
                 notes.push("evaluation budget reached".to_string());
@@ -141,11 +159,11 @@ impl LayoutTable {
     /// CSV: a `baseline` row then one `optimum` row per layout; a parameter
     /// the layout does not have is empty, a rigid one `inf`.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from("kind,layout,longitudinal,j5,reduction_percent");
+        let mut s = format!("kind,layout,longitudinal,{},reduction_percent", self.objective.key());
         for p in COLUMNS {
             let _ = write!(s, ",{p}");
         }
-        s.push_str(",evaluations,rejected,converged,wall_time_s\n");
+        s.push_str(",evaluations,rejected,converged,wall_time_s,binding_bounds\n");
         let mut line = |kind: &str,
                         ly: LateralLayout,
                         lx: LongitudinalLayout,
@@ -173,10 +191,12 @@ impl LayoutTable {
             self.baseline_j5,
             0.0,
             &self.baseline_values(),
-            ",,,".into(),
+            ",,,,".into(),
         );
         for r in &self.rows {
-            let rest = format!("{},{},{},{:.3}", r.evaluations, r.rejected, r.converged, r.wall_time.as_secs_f64());
+            // `csy max 8.00e3; ksy max inf (rigid)`: no commas inside the cell.
+            let binding = r.binding_bounds.iter().map(|b| b.to_string()).collect::<Vec<_>>().join("; ");
+            let rest = format!("{},{},{},{:.3},{binding}", r.evaluations, r.rejected, r.converged, r.wall_time.as_secs_f64());
             line("optimum", r.lateral, r.longitudinal, r.j5, self.reduction_percent(r), &r.values, rest);
         }
         s
@@ -192,19 +212,26 @@ impl LayoutTable {
                 .collect::<serde_json::Map<_, _>>();
             Value::Object(map)
         };
+        let key = self.objective.key();
         json!({
             "speed": self.baseline.speed(),
-            "baseline": { "layout": "Ly1", "longitudinal": "Lx1", "j5": self.baseline_j5, "parameters": values(&self.baseline_values()) },
+            "objective": {
+                "expression": self.objective.text,
+                "key": key,
+                "normalisedBy": self.normalised_by.iter().map(|(m, b)| (m.name().to_string(), json!(b))).collect::<serde_json::Map<_, _>>(),
+            },
+            "baseline": { "layout": "Ly1", "longitudinal": "Lx1", key: self.baseline_j5, "parameters": values(&self.baseline_values()) },
             "rows": self.rows.iter().map(|r| json!({
                 "layout": r.lateral.to_string(),
                 "longitudinal": r.longitudinal.to_string(),
-                "j5": r.j5,
+                key: r.j5,
                 "reduction_percent": self.reduction_percent(r),
                 "parameters": values(&r.values),
                 "evaluations": r.evaluations,
                 "rejected": r.rejected,
                 "converged": r.converged,
                 "at_range_end": r.at_range_end.iter().map(|p| p.name()).collect::<Vec<_>>(),
+                "binding_bounds": r.binding_bounds.iter().map(|b| b.to_json()).collect::<Vec<_>>(),
                 "wall_time_s": r.wall_time.as_secs_f64(),
             })).collect::<Vec<_>>(),
             "wall_time_s": self.wall_time.as_secs_f64(),
