@@ -78,3 +78,45 @@ fn an_optimum_on_a_line_is_what_railsim_run_gives() {
     let max = lines.map(|l| l.split(',').nth(column).unwrap().parse::<f64>().unwrap().abs()).fold(0.0, f64::max);
     assert!((max / tg - 1.0).abs() <= 1e-4, "railsim run: max |Tγ| {max} vs optimise: {tg}");
 }
+
+/// The stand-in's record written as a user's CSV file gives the stand-in's
+/// time-domain J5 to the bit (the optimiser is deterministic in its
+/// objective, so the optima agree too: the ignored test below runs both).
+#[test]
+fn a_stand_in_written_as_a_record_file_has_the_stand_ins_objective() {
+    use railsim::study::TimeDomain;
+    use railsim::track::{StandIn, TrackRecord};
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("track110.csv");
+    railsim(&["track", "--standin", "track110", "--out", file.to_str().unwrap()]);
+    let fmu = railsim::fmi::Fmu::open(common::fmu()).unwrap();
+    let stand_in = StandIn::named("track110").unwrap();
+    let straight = |record: TrackRecord, source: &str| railsim::run::Track::Straight { record: std::sync::Arc::new(record), start: 0.0, source: source.into() };
+    let own = TimeDomain { fmu: fmu.clone(), track: straight(TrackRecord::read_csv(&file).unwrap(), "file"), distance: None };
+    let reference = TimeDomain { fmu, track: straight(stand_in.record().unwrap(), "stand-in"), distance: Some(stand_in.synthesis.length) };
+    let p = railvehicle::Parameters::default().with(railvehicle::Param::Csy, 1.2e4).unwrap();
+    let (a, b) = (own.measures(&p).unwrap(), reference.measures(&p).unwrap());
+    assert_eq!(a, b);
+    assert_eq!(own.j5(&p).unwrap(), a.j5);
+    assert!((a.j5 / 0.127 - 1.0).abs() < 0.01, "{a:?}");
+}
+
+/// The same optimisation on the stand-in and on its record file (about a
+/// minute in debug: `cargo test --release -p railsim --test study_track_file -- --ignored`).
+#[test]
+#[ignore]
+fn the_optimum_on_a_stand_ins_record_file_is_the_stand_ins() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("track110.csv");
+    railsim(&["track", "--standin", "track110", "--out", file.to_str().unwrap()]);
+    let table = |track: &str, out: &str| {
+        let out = dir.path().join(out);
+        railsim(&["optimise", "--method", "time", "--track", track, "--layouts", "1", "--out", out.to_str().unwrap()]);
+        json(&out.join("table.json"))
+    };
+    let (a, b) = (table(file.to_str().unwrap(), "file"), table("track110", "standin"));
+    for (x, y) in [(&a["rows"][0]["j5"], &b["rows"][0]["j5"]), (&a["rows"][0]["parameters"]["csy"], &b["rows"][0]["parameters"]["csy"]), (&a["baseline"]["j5"], &b["baseline"]["j5"])] {
+        let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+        assert!((x / y - 1.0).abs() <= 1e-4, "{x} vs {y}");
+    }
+}
