@@ -31,6 +31,19 @@ impl SpectralJ5 {
 
     /// J5 [m/s²] of the vehicle `p` at its speed; an unstable vehicle is an error.
     pub fn j5(&self, p: &Parameters) -> Result<f64, SpectralError> {
+        // Times 1.0: exact, so J5 is the unweighted integral to the bit.
+        self.weighted_rms(p, |_| 1.0)
+    }
+
+    /// The EN 12299 lateral comfort [m/s²]: the RMS of `carbody.ay` weighted
+    /// with `W_d` (ISO 2631-1, the filter of [`crate::comfort::wd`]), from
+    /// the same frequency response with the PSD times `|W_d(f)|²`.
+    pub fn wd_rms(&self, p: &Parameters) -> Result<f64, SpectralError> {
+        self.weighted_rms(p, |f| wd_gain(f).powi(2))
+    }
+
+    /// The RMS of `carbody.ay` with its PSD times `weight(f)` (f in Hz).
+    fn weighted_rms(&self, p: &Parameters, weight: impl Fn(f64) -> f64) -> Result<f64, SpectralError> {
         let vehicle = Vehicle::new(p);
         let response = FrequencyResponse::carbody_acceleration(&vehicle)?;
         let v = p.speed();
@@ -38,7 +51,7 @@ impl SpectralJ5 {
         // The uncut spectrum inside the band: the quadrature never leaves it,
         // and the band test at its very edges would only add round-off doubt.
         let spectrum = self.track.spectrum;
-        let psd = |f: f64| spectrum.time_density(f, v);
+        let psd = |f: f64| spectrum.time_density(f, v) * weight(f);
         Ok(response.mean_square(psd, f_lo, f_hi, &self.accuracy)?.rms())
     }
 
@@ -47,21 +60,6 @@ impl SpectralJ5 {
     /// eigenvalues), so an optimisation with it can skip the separate screen.
     pub fn cost(&self, p: &Parameters) -> f64 {
         self.j5(p).unwrap_or(f64::INFINITY)
-    }
-}
-
-impl SpectralJ5 {
-    /// The EN 12299 lateral comfort [m/s²]: the RMS of `carbody.ay` weighted
-    /// with `W_d` (ISO 2631-1, the filter of [`crate::comfort::wd`]), from
-    /// the same frequency response with the PSD times `|W_d(f)|²`.
-    pub fn wd_rms(&self, p: &Parameters) -> Result<f64, SpectralError> {
-        let vehicle = Vehicle::new(p);
-        let response = FrequencyResponse::carbody_acceleration(&vehicle)?;
-        let v = p.speed();
-        let (f_lo, f_hi) = self.track.band.time_frequencies(v);
-        let spectrum = self.track.spectrum;
-        let psd = |f: f64| spectrum.time_density(f, v) * wd_gain(f).powi(2);
-        Ok(response.mean_square(psd, f_lo, f_hi, &self.accuracy)?.rms())
     }
 }
 
