@@ -96,7 +96,7 @@ fn call_ok<M: Model>(c: fmi2Component, function: Function, name: &str, body: imp
 ///
 /// # Safety
 /// When `n > 0` and `p` is not NULL, `p` must point to `n` valid elements.
-unsafe fn input_slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+pub unsafe fn input_slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -111,7 +111,7 @@ unsafe fn input_slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T
 ///
 /// # Safety
 /// When `n > 0` and `p` is not NULL, `p` must point to `n` writable elements.
-unsafe fn output_slice<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+pub unsafe fn output_slice<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -126,7 +126,7 @@ unsafe fn output_slice<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut
 ///
 /// # Safety
 /// A non-NULL `s` must be NUL-terminated.
-unsafe fn c_str<'a>(s: fmi2String) -> Option<&'a str> {
+pub unsafe fn c_str<'a>(s: fmi2String) -> Option<&'a str> {
     if s.is_null() {
         return None;
     }

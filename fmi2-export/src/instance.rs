@@ -56,6 +56,11 @@ impl<M: Model> Instance<M> {
         self.resources = Some(folder);
     }
 
+    /// The variable table, for one call (another edition's shell checks against it).
+    pub fn table(&self) -> std::sync::Arc<crate::table::Table<M::Binding>> {
+        self.table.get()
+    }
+
     /// `modelIdentifier`.
     pub fn identifier(&self) -> &'static str {
         self.table.get().description.model_identifier

@@ -22,7 +22,7 @@ pub mod documentation;
 mod export;
 pub mod ffi;
 pub mod instance;
-mod logger;
+pub mod logger;
 pub mod model;
 pub mod package;
 pub mod platform;

@@ -31,23 +31,9 @@ impl Logger {
         Logger { callback, environment, instance_name: c_string(instance_name), enabled: [true, true, false] }
     }
 
-    /// `fmi2SetDebugLogging`: with no categories, all on or all off; with
-    /// categories and `on`, exactly those; with categories and not `on`, those off.
+    /// `fmi2SetDebugLogging`, as [`configure`].
     pub fn configure(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled = [on; 3];
-            return Ok(());
-        }
-        let mut enabled = if on { [false; 3] } else { self.enabled };
-        for name in categories {
-            let i = LOG_CATEGORIES.iter().position(|(c, _)| c == name).ok_or_else(|| {
-                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
-                format!("log category '{name}' is unknown: known categories are {}", known.join(", "))
-            })?;
-            enabled[i] = on;
-        }
-        self.enabled = enabled;
-        Ok(())
+        configure(&mut self.enabled, on, categories)
     }
 
     pub fn enabled(&self, category: Category) -> bool {
@@ -70,7 +56,27 @@ impl Logger {
     }
 }
 
+/// `SetDebugLogging` of either edition: with no categories, all on or all off;
+/// with categories and `on`, exactly those; with categories and not `on`, those off.
+/// `enabled` is indexed by [`Category`]; unchanged if a name is unknown.
+pub fn configure(enabled: &mut [bool; 3], on: bool, categories: &[String]) -> Result<(), String> {
+    if categories.is_empty() {
+        *enabled = [on; 3];
+        return Ok(());
+    }
+    let mut next = if on { [false; 3] } else { *enabled };
+    for name in categories {
+        let i = LOG_CATEGORIES.iter().position(|(c, _)| c == name).ok_or_else(|| {
+            let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
+            format!("log category '{name}' is unknown: known categories are {}", known.join(", "))
+        })?;
+        next[i] = on;
+    }
+    *enabled = next;
+    Ok(())
+}
+
 /// A C string with any interior NUL replaced, so no message is ever lost.
-fn c_string(s: &str) -> CString {
+pub fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{FFFD}")).expect("interior NULs were replaced")
 }

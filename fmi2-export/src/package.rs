@@ -143,6 +143,17 @@ pub fn write_fmu_with(id: &str, xml: &str, html: &str, binaries: &Binaries, out:
     if binaries.libraries.is_empty() {
         return Err("no binary to package".into());
     }
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    for (platform, bytes, _) in &binaries.libraries {
+        entries.push((format!("binaries/{}/{id}.{}", platform.folder(), platform.extension()), bytes));
+    }
+    entries.push(("documentation/index.html".into(), html.as_bytes()));
+    write_archive(&entries, out)
+}
+
+/// Writes a zip of `entries` (name, bytes) in their order to `out`, byte-reproducibly:
+/// fixed timestamps (1980-01-01, the zip format's first) and permissions (both editions' packages).
+pub fn write_archive(entries: &[(String, &[u8])], out: &Path) -> Result<(), String> {
     if let Some(dir) = out.parent() {
         fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
@@ -155,11 +166,6 @@ pub fn write_fmu_with(id: &str, xml: &str, html: &str, binaries: &Binaries, out:
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644)
         .last_modified_time(zip::DateTime::default());
-    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
-    for (platform, bytes, _) in &binaries.libraries {
-        entries.push((format!("binaries/{}/{id}.{}", platform.folder(), platform.extension()), bytes));
-    }
-    entries.push(("documentation/index.html".into(), html.as_bytes()));
     for (name, data) in entries {
         zip.start_file(name.as_str(), opts).map_err(|e| format!("zip: {e}"))?;
         zip.write_all(data).map_err(|e| format!("zip: {e}"))?;

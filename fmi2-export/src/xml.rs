@@ -99,6 +99,47 @@ fn type_element<B>(v: &Variable<B>) -> String {
     format!("<{}{attrs}/>", v.ty.as_str())
 }
 
+/// `<UnitDefinitions>` of every unit the table uses, with its display units
+/// (the same element in FMI 2.0 and 3.0). Panics on a unit without a base-unit definition.
+pub fn unit_definitions<B>(table: &Table<B>) -> String {
+    let d = &table.description;
+    let mut units: Vec<&str> = table.variables().iter().map(|v| v.unit).filter(|u| !u.is_empty()).collect();
+    units.sort_unstable();
+    units.dedup();
+    let mut x = String::new();
+    let w = &mut x;
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for u in units {
+        let e = base_unit(u).unwrap_or_else(|| panic!("unit {u} has no base-unit definition"));
+        let mut base = String::new();
+        for (name, exp) in ["kg", "m", "s", "rad"].iter().zip(e) {
+            if exp != 0 {
+                let _ = write!(base, " {name}=\"{exp}\"");
+            }
+        }
+        let _ = writeln!(w, "    <Unit name=\"{}\">", escape(u));
+        let _ = writeln!(w, "      <BaseUnit{base}/>");
+        for (unit, display, factor) in &d.display_units {
+            if *unit == u {
+                let _ = writeln!(w, "      <DisplayUnit name=\"{}\" factor=\"{}\"/>", escape(display), double(*factor));
+            }
+        }
+        let _ = writeln!(w, "    </Unit>");
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+    x
+}
+
+/// `<LogCategories>` (the same element in FMI 2.0 and 3.0).
+pub fn log_categories() -> String {
+    let mut x = String::from("  <LogCategories>\n");
+    for (name, description) in LOG_CATEGORIES {
+        let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", escape(description));
+    }
+    x.push_str("  </LogCategories>\n");
+    x
+}
+
 /// The whole document; `dependencies` as from [`crate::Model::output_dependencies`].
 /// Panics on a unit without a base-unit definition (a table bug, found when packaging).
 pub fn model_description_xml<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>)], max_output_derivative_order: u32) -> String {
@@ -135,34 +176,8 @@ pub fn model_description_xml_with<B>(table: &Table<B>, dependencies: &[(u32, Vec
         d.can_interpolate_inputs
     );
 
-    let mut units: Vec<&str> = vars.iter().map(|v| v.unit).filter(|u| !u.is_empty()).collect();
-    units.sort_unstable();
-    units.dedup();
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for u in units {
-        let e = base_unit(u).unwrap_or_else(|| panic!("unit {u} has no base-unit definition"));
-        let mut base = String::new();
-        for (name, exp) in ["kg", "m", "s", "rad"].iter().zip(e) {
-            if exp != 0 {
-                let _ = write!(base, " {name}=\"{exp}\"");
-            }
-        }
-        let _ = writeln!(w, "    <Unit name=\"{}\">", escape(u));
-        let _ = writeln!(w, "      <BaseUnit{base}/>");
-        for (unit, display, factor) in &d.display_units {
-            if *unit == u {
-                let _ = writeln!(w, "      <DisplayUnit name=\"{}\" factor=\"{}\"/>", escape(display), double(*factor));
-            }
-        }
-        let _ = writeln!(w, "    </Unit>");
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
-
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, description) in LOG_CATEGORIES {
-        let _ = writeln!(w, "    <Category name=\"{name}\" description=\"{}\"/>", escape(description));
-    }
-    let _ = writeln!(w, "  </LogCategories>");
+    w.push_str(&unit_definitions(table));
+    w.push_str(&log_categories());
     let (stop, step) = d.default_experiment;
     let _ = writeln!(w, "  <DefaultExperiment startTime=\"0.0\" stopTime=\"{}\" stepSize=\"{}\"/>", double(stop), double(step));
 

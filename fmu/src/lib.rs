@@ -11,4 +11,5 @@ mod snapshot;
 
 pub use instance::VehicleInstance;
 
+#[cfg(feature = "fmi2-exports")]
 fmi2_export::export_fmu!(crate::instance::VehicleInstance);

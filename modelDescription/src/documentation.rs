@@ -113,6 +113,26 @@ for Model Exchange feed <code>track2.*</code> through a Transport Delay block of
 <p>Stability: the default vehicle is stable up to its critical speed, 51.07 m/s (<code>criticalSpeed</code>); a vehicle stable
 throughout the search reads 150 m/s, the search's ceiling.</p>
 
+<h2>The FMI 3.0 edition</h2>
+<p>The same model and variable table are also packaged as an FMI 3.0 FMU (<code>scripts/build-fmu</code> builds both editions):
+Co-Simulation and Model Exchange, the same variable names, units, value references and start values, Real as
+<code>Float64</code>, Integer as <code>Int32</code>, Boolean as <code>Boolean</code>, and the independent variable <code>time</code> at the
+value reference after the table's last. Its instantiation token is this GUID: an FMU state serialised by one edition
+restores in the other. Its Co-Simulation results equal the FMI 2.0 edition's bit for bit for the same steps and inputs.
+The function names on this page are FMI 2.0's; the FMI 3.0 edition has their <code>fmi3</code> counterparts, with these differences:
+FMI 3.0 has no input derivatives, so each <code>fmi3DoStep</code> holds the inputs over the step (ZOH); first-order hold
+(FOH, <code>fmi2SetRealInputDerivatives</code>) is the FMI 2.0 edition's; in FMI 3.0 ramps need smaller steps, or Model Exchange.
+It has no Event Mode in Co-Simulation (<code>hasEventMode = false</code>: instantiate with <code>eventModeUsed = false</code>; a
+Co-Simulation instance is in Step Mode after <code>fmi3ExitInitializationMode</code>), no clocks and no Configuration Mode.
+Directional and adjoint derivatives (<code>fmi3GetDirectionalDerivative</code>, <code>fmi3GetAdjointDerivative</code>) are exact,
+the adjoint the transposed product of the same matrices. The rear delay is as above: the FMU's in Co-Simulation, the
+master's in Model Exchange.</p>
+<p><b>fmpy</b> (0.3.32) reads either edition: <code>simulate_fmu(fmi3_fmu, input=signal)</code> for Co-Simulation,
+<code>simulate_fmu(fmi3_fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-8, input=signal)</code> for Model
+Exchange; step by step with <code>fmpy.fmi3.FMU3Slave</code>: <code>instantiate()</code>,
+<code>enterInitializationMode(startTime=0.0)</code>, <code>setFloat64(vrs, values)</code>, <code>exitInitializationMode()</code>, then
+<code>doStep(t, h)</code> and <code>getFloat64(vrs)</code> per step.</p>
+
 <h2>Known deviations from the paper</h2>
 <ul>
 <li>The paper's misprints are resolved as in the project's model specification: the yaw creep damping is negative (A2), the rear strut's body-yaw

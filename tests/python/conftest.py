@@ -25,6 +25,15 @@ def fmu_file(tmp_path_factory) -> fh.FmuFile:
     return fh.FmuFile.open(path, str(tmp_path_factory.mktemp("fmu")))
 
 
+@pytest.fixture(scope="session")
+def fmu3_file(tmp_path_factory) -> fh.FmuFile:
+    """The extracted FMI 3.0 edition (fails if it is missing)."""
+    path = fh.fmu3_path()
+    if not path.is_file():
+        pytest.fail(missing_fmu_message(path).replace("TwoAxleRailVehicle.fmu", "TwoAxleRailVehicle-fmi3.fmu"), pytrace=False)
+    return fh.FmuFile.open(path, str(tmp_path_factory.mktemp("fmu3")))
+
+
 @pytest.fixture
 def instance(fmu_file):
     """Factory of fresh instances, all freed at the end of the test."""

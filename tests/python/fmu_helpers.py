@@ -1,5 +1,10 @@
 """Helpers for driving the TwoAxleRailVehicle FMU through fmpy.
 
+* ``fmu3_path()``: its FMI 3.0 edition (``RAILSIM_FMU3`` overrides the default
+  ``TwoAxleRailVehicle-fmi3.fmu`` beside the FMU under test or in ``<repo>/target/fmu``); ``Instance3`` and
+  ``MeInstance3`` drive it with the method names of ``Instance`` and
+  ``MeInstance``, so that a test body serves both editions.
+
 * ``fmu_path()``: the FMU under test (``RAILSIM_FMU`` overrides the default
   ``<repo>/target/fmu/TwoAxleRailVehicle.fmu``).
 * ``LOGS``: one process-wide FMI logger.  fmpy's native logger proxy (which
@@ -67,6 +72,16 @@ def fmu_path() -> Path:
     return Path(env) if env else DEFAULT_FMU
 
 
+def fmu3_path() -> Path:
+    """RAILSIM_FMU3, else the FMI 3.0 edition beside the FMU under test, else the default one
+    (scripts/memcheck points RAILSIM_FMU at a sanitizer build that has no FMI 3.0 edition)."""
+    env = os.environ.get("RAILSIM_FMU3")
+    if env:
+        return Path(env)
+    beside = fmu_path().with_name("TwoAxleRailVehicle-fmi3.fmu")
+    return beside if beside.is_file() else DEFAULT_FMU.with_name(beside.name)
+
+
 def companion_path(name: str) -> Path:
     """A companion FMU (SkyhookController, Coupler) next to the vehicle's."""
     return fmu_path().parent / f"{name}.fmu"
@@ -89,6 +104,10 @@ class LogHub:
 
     def _log(self, env, instance_name, status, category, message):
         name = instance_name.decode("utf-8", "replace") if instance_name else ""
+        self.add(name, status, category, message)
+
+    def add(self, name: str, status, category, message):
+        """Files one message (category and message as the C strings' bytes)."""
         cat = category.decode("utf-8", "replace") if category is not None else None
         msg = message.decode("utf-8", "replace") if message is not None else ""
         with self.lock:
@@ -250,14 +269,14 @@ class Instance:
         worst = OK
         for name, value in params.items():
             t = self.f.type[name]
-            if t == "Real":
+            if t in ("Real", "Float64"):
                 value = float(value)
                 # +inf (the reference model's rigid series element) is the
                 # declared max: the FMU's finite encoding of rigid.
                 if value == math.inf and self.f.vars[name].max is not None:
                     value = float(self.f.vars[name].max)
                 st = self.set_real([name], [value])
-            elif t == "Integer":
+            elif t in ("Integer", "Int32"):
                 st = self.set_integer([name], [int(value)])
             elif t == "Boolean":
                 st = self.set_boolean([name], [bool(value)])
@@ -432,3 +451,247 @@ class MeInstance(Instance):
 def directional(inst: Instance, unknowns, knowns, seeds):
     """fmi2GetDirectionalDerivative on any instance: (status, values)."""
     return MeInstance.directional(inst, unknowns, knowns, seeds)
+
+
+# ------------------------------------------------- Model Exchange vs exact CS
+TRACK_INPUTS = ["track1.y", "track1.curvature", "track1.cant", "track2.y", "track2.curvature", "track2.cant"]
+
+
+def state_names(f):
+    return [v.name for v in f.md.modelVariables if v.name.startswith("state.")]
+
+
+# fmpy's Model Exchange driver applies the inputs at its communication points
+# only (not in CVode's right-hand side): the inputs are a staircase. Given as
+# one (a repeated time at every sample is an input event: fmpy restarts CVode
+# there), the exact counterpart is Co-Simulation with the same values held
+# over each step (ZOH).
+def cs_exact(fmu_file, t, u, params):
+    inst = Instance(fmu_file)
+    try:
+        assert inst.initialize(params) == OK, inst.errors()
+        names = state_names(fmu_file)
+        rows = [inst.reals(names + ["Tgamma"])]
+        for k in range(len(t) - 1):
+            assert inst.set_real(TRACK_INPUTS, list(u[k])) == OK
+            assert inst.do_step(t[k + 1] - t[k], t[k]) == OK, inst.errors()
+            rows.append(inst.reals(names + ["Tgamma"]))
+        return np.array(rows)
+    finally:
+        inst.free()
+
+
+def staircase(t, u):
+    """u[k] held on [t[k], t[k+1]): every sample twice, before and after its step."""
+    tt = np.repeat(t, 2)[1:]
+    uu = np.repeat(u, 2, axis=0)[:-1]
+    return structured_input(tt, {n: uu[:, i] for i, n in enumerate(TRACK_INPUTS)})
+
+
+def compare_me_with_exact_cs(fmu_file, t, u, params, rtol=1e-10, me_file=None):
+    """fmpy's CVode through the Model Exchange interface of ``me_file`` (default:
+    ``fmu_file``; the FMI 3.0 edition, say) against exact Co-Simulation of the
+    FMI 2.0 ``fmu_file``: the ME result at ``t`` and the largest difference of
+    each state, relative to the state's largest magnitude."""
+    from fmpy import simulate_fmu
+    names = state_names(fmu_file)
+    r = simulate_fmu((me_file or fmu_file).unzipdir, fmi_type="ModelExchange", solver="CVode", relative_tolerance=rtol,
+                     stop_time=t[-1], output_interval=t[1] - t[0], input=staircase(t, u), start_values=params,
+                     output=names + ["Tgamma"], validate=False)
+    exact = cs_exact(fmu_file, t, u, params)
+    # fmpy records before and after each input event: the last sample at each time is after it.
+    idx = np.array([np.flatnonzero(np.abs(r["time"] - tk) < 1e-9)[-1] for tk in t])
+    r = {n: r[n][idx] for n in r.dtype.names}
+    worst = {}
+    for j, n in enumerate(names):
+        scale = np.max(np.abs(exact[:, j]))
+        if scale == 0.0:
+            assert np.all(r[n] == 0.0), f"{n}: a slot the layout lacks stays 0"
+            continue
+        worst[n] = np.max(np.abs(r[n] - exact[:, j])) / scale
+    return r, worst
+
+
+# ------------------------------------------------------------- FMI 3.0
+class Instance3(Instance):
+    """One instance of the FMI 3.0 edition, Co-Simulation unless
+    model_exchange, with Instance's method names (Float64 for Real, Int32 for
+    Integer); every call returns the fmi3Status. FMI 3.0 has no
+    fmi2SetupExperiment: setup() keeps the times for fmi3EnterInitializationMode."""
+
+    def __init__(self, f: FmuFile, name: str | None = None, logging_on: bool = True,
+                 guid: str | None = None, model_exchange: bool = False, event_mode_used: bool = False):
+        from fmpy.fmi3 import FMU3Model, FMU3Slave
+        self.f = f
+        self.name = name or f"railsim-test3-{next(_counter)}"
+        LOGS.clear(self.name)
+        kind = FMU3Model if model_exchange else FMU3Slave
+        self.fmu = kind(guid=guid or f.md.guid, unzipDirectory=f.unzipdir,
+                        modelIdentifier=f.md.coSimulation.modelIdentifier, instanceName=self.name)
+        name_ = self.name
+
+        def log(env, status, category, message):
+            LOGS.add(name_, status, category, message)
+
+        extra = {} if model_exchange else {"eventModeUsed": event_mode_used}
+        self.fmu.instantiate(loggingOn=logging_on, logMessage=log, **extra)
+        self.c = self.fmu.component
+        self.time = 0.0
+        self._start, self._stop = 0.0, None
+        self._freed = False
+        self._states = []
+
+    def _call(self, name, *args):
+        return _status(getattr(self.fmu, name), self.c, *args)
+
+    def set_real(self, names, values):
+        return self._call("fmi3SetFloat64", self._vrs(names), len(names), (c_double * len(names))(*values), len(names))
+
+    def set_integer(self, names, values):
+        return self._call("fmi3SetInt32", self._vrs(names), len(names), (ctypes.c_int32 * len(names))(*values), len(names))
+
+    def set_boolean(self, names, values):
+        return self._call("fmi3SetBoolean", self._vrs(names), len(names), (ctypes.c_bool * len(names))(*values), len(names))
+
+    def _get(self, function, ctype, names):
+        vals = (ctype * max(len(names), 1))()
+        return self._call(function, self._vrs(names), len(names), vals, len(names)), list(vals[:len(names)])
+
+    def get_real(self, names):
+        return self._get("fmi3GetFloat64", c_double, names)
+
+    def get_integer(self, names):
+        return self._get("fmi3GetInt32", ctypes.c_int32, names)
+
+    def get_boolean(self, names):
+        return self._get("fmi3GetBoolean", ctypes.c_bool, names)
+
+    def setup(self, start=0.0, stop=None):
+        self.time, self._start, self._stop = start, start, stop
+        return OK
+
+    def enter_init(self):
+        stop = self._stop
+        return self._call("fmi3EnterInitializationMode", False, 0.0, self._start, stop is not None, 0.0 if stop is None else stop)
+
+    def exit_init(self):
+        return self._call("fmi3ExitInitializationMode")
+
+    def do_step(self, h, t=None):
+        from fmpy.fmi3 import fmi3Boolean, fmi3Float64
+        t = self.time if t is None else t
+        flags = [fmi3Boolean(True) for _ in range(3)]
+        self.last_successful_time = fmi3Float64(-1.0)
+        st = self._call("fmi3DoStep", t, h, True, *[byref(f) for f in flags], byref(self.last_successful_time))
+        self.step_flags = [f.value for f in flags]
+        if st <= WARNING:
+            self.time = t + h
+        return st
+
+    def terminate(self):
+        return self._call("fmi3Terminate")
+
+    def reset(self):
+        self.time, self._start, self._stop = 0.0, 0.0, None
+        return self._call("fmi3Reset")
+
+    def get_state(self):
+        from fmpy.fmi3 import fmi3FMUState
+        state = fmi3FMUState()
+        st = self._call("fmi3GetFMUState", byref(state))
+        self._states.append(state)
+        return st, state
+
+    def set_state(self, state):
+        return self._call("fmi3SetFMUState", state)
+
+    def free_state(self, state):
+        return self._call("fmi3FreeFMUState", byref(state))
+
+    def serialize(self, state):
+        size = c_size_t()
+        st = self._call("fmi3SerializedFMUStateSize", state, byref(size))
+        if st > WARNING:
+            return st, b""
+        buf = create_string_buffer(size.value)
+        st = self._call("fmi3SerializeFMUState", state, ctypes.cast(buf, ctypes.POINTER(ctypes.c_uint8)), size)
+        return st, buf.raw
+
+    def deserialize(self, data: bytes):
+        from fmpy.fmi3 import fmi3FMUState
+        state = fmi3FMUState()
+        buf = create_string_buffer(data, len(data)) if data else create_string_buffer(1)
+        st = self._call("fmi3DeserializeFMUState", ctypes.cast(buf, ctypes.POINTER(ctypes.c_uint8)), len(data), byref(state))
+        self._states.append(state)
+        return st, state
+
+    def _seeded(self, function, unknowns, knowns, seeds, n_out):
+        n, m = len(unknowns), len(knowns)
+        out = (c_double * max(n_out, 1))()
+        st = self._call(function, self._vrs(unknowns), n, self._vrs(knowns), m,
+                        (c_double * max(len(seeds), 1))(*seeds), len(seeds), out, n_out)
+        return st, np.array(out[:n_out])
+
+    def directional(self, unknowns, knowns, seeds):
+        """fmi3GetDirectionalDerivative: a sensitivity per unknown."""
+        return self._seeded("fmi3GetDirectionalDerivative", unknowns, knowns, seeds, len(unknowns))
+
+    def adjoint(self, unknowns, knowns, seeds):
+        """fmi3GetAdjointDerivative: a seed per unknown, a sensitivity per known."""
+        return self._seeded("fmi3GetAdjointDerivative", unknowns, knowns, seeds, len(knowns))
+
+
+class MeInstance3(Instance3):
+    """A Model Exchange instance of the FMI 3.0 edition, with MeInstance's method names."""
+
+    def __init__(self, f: FmuFile, **kw):
+        super().__init__(f, model_exchange=True, **kw)
+        self.nx = len(f.md.derivatives)
+
+    def event_info(self):
+        """fmi3UpdateDiscreteStates: (status, flags as a namespace like fmi2EventInfo's)."""
+        from types import SimpleNamespace
+        from fmpy.fmi3 import fmi3Boolean, fmi3Float64
+        flags = [fmi3Boolean(True) for _ in range(5)]
+        t = fmi3Float64(-1.0)
+        st = self._call("fmi3UpdateDiscreteStates", *[byref(f) for f in flags], byref(t))
+        names = ["newDiscreteStatesNeeded", "terminateSimulation", "nominalsOfContinuousStatesChanged",
+                 "valuesOfContinuousStatesChanged", "nextEventTimeDefined"]
+        return st, SimpleNamespace(**{n: f.value for n, f in zip(names, flags)}, nextEventTime=t.value)
+
+    # Initialised and in Continuous-Time Mode, as MeInstance.start.
+    start = MeInstance.start
+
+    def enter_event_mode(self):
+        return self._call("fmi3EnterEventMode")
+
+    def enter_ct_mode(self):
+        return self._call("fmi3EnterContinuousTimeMode")
+
+    def set_time(self, t):
+        st = self._call("fmi3SetTime", t)
+        if st <= WARNING:
+            self.time = t
+        return st
+
+    def _array(self, function, n=None):
+        n = self.nx if n is None else n
+        out = (c_double * max(n, 1))()
+        return self._call(function, out, n), np.array(out[:n])
+
+    def states(self):
+        return self._array("fmi3GetContinuousStates")
+
+    def derivatives(self, n=None):
+        return self._array("fmi3GetContinuousStateDerivatives", n)
+
+    def nominals(self, n=None):
+        return self._array("fmi3GetNominalsOfContinuousStates", n)
+
+    def set_states(self, x):
+        return self._call("fmi3SetContinuousStates", (c_double * max(len(x), 1))(*x), len(x))
+
+    def completed_step(self):
+        enter, end = ctypes.c_bool(True), ctypes.c_bool(True)
+        st = self._call("fmi3CompletedIntegratorStep", True, byref(enter), byref(end))
+        return st, int(enter.value), int(end.value)

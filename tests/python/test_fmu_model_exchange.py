@@ -22,12 +22,11 @@ from fmu_helpers import ERROR, OK
 
 R, CANT = 1000.0, math.pi / 30.0
 STEADY_T = 7.4            # end of the hold (the front's exit ramp starts at 7.5 s)
-TRACK_INPUTS = ["track1.y", "track1.curvature", "track1.cant", "track2.y", "track2.curvature", "track2.cant"]
+TRACK_INPUTS = fh.TRACK_INPUTS
 SLOTS_USED_BY_DEFAULT = ["y1", "psi1", "y2", "psi2", "yv", "psiv", "dy1", "dpsi1", "dy2", "dpsi2", "dyv", "dpsiv", "ayIntegral"]
 
 
-def state_names(f):
-    return [v.name for v in f.md.modelVariables if v.name.startswith("state.")]
+state_names = fh.state_names
 
 
 def me(fmu_file, **kw):
@@ -48,51 +47,10 @@ def test_one_fmu_declares_both_interfaces(fmu_file):
 
 
 # -------------------------------------------------------- ME vs exact CS
-# fmpy's Model Exchange driver applies the inputs at its communication points
-# only (not in CVode's right-hand side): the inputs are a staircase. Given as
-# one (a repeated time at every sample is an input event: fmpy restarts CVode
-# there), the exact counterpart is Co-Simulation with the same values held
-# over each step (ZOH).
-def cs_exact(fmu_file, t, u, params):
-    inst = fh.Instance(fmu_file)
-    try:
-        assert inst.initialize(params) == OK, inst.errors()
-        names = state_names(fmu_file)
-        rows = [inst.reals(names + ["Tgamma"])]
-        for k in range(len(t) - 1):
-            assert inst.set_real(TRACK_INPUTS, list(u[k])) == OK
-            assert inst.do_step(t[k + 1] - t[k], t[k]) == OK, inst.errors()
-            rows.append(inst.reals(names + ["Tgamma"]))
-        return np.array(rows)
-    finally:
-        inst.free()
-
-
-def staircase(t, u):
-    """u[k] held on [t[k], t[k+1]): every sample twice, before and after its step."""
-    tt = np.repeat(t, 2)[1:]
-    uu = np.repeat(u, 2, axis=0)[:-1]
-    return fh.structured_input(tt, {n: uu[:, i] for i, n in enumerate(TRACK_INPUTS)})
-
-
+# The comparison (fmpy's CVode on the ZOH staircase against exact
+# Co-Simulation) is fmu_helpers.compare_me_with_exact_cs, shared with the FMI 3.0 edition's tests.
 def compare(fmu_file, t, u, params, rtol=1e-10):
-    """The largest difference of each state, ME against exact CS, relative to the state's largest magnitude."""
-    names = state_names(fmu_file)
-    r = simulate_fmu(fmu_file.unzipdir, fmi_type="ModelExchange", solver="CVode", relative_tolerance=rtol,
-                     stop_time=t[-1], output_interval=t[1] - t[0], input=staircase(t, u), start_values=params,
-                     output=names + ["Tgamma"], validate=False)
-    exact = cs_exact(fmu_file, t, u, params)
-    # fmpy records before and after each input event: the last sample at each time is after it.
-    idx = np.array([np.flatnonzero(np.abs(r["time"] - tk) < 1e-9)[-1] for tk in t])
-    r = {n: r[n][idx] for n in r.dtype.names}
-    worst = {}
-    for j, n in enumerate(names):
-        scale = np.max(np.abs(exact[:, j]))
-        if scale == 0.0:
-            assert np.all(r[n] == 0.0), f"{n}: a slot the layout lacks stays 0"
-            continue
-        worst[n] = np.max(np.abs(r[n] - exact[:, j])) / scale
-    return r, worst
+    return fh.compare_me_with_exact_cs(fmu_file, t, u, params, rtol=rtol)
 
 
 @pytest.mark.parametrize("Kx, tgamma", [(1e6, 3.221), (2e6, 13.028)])

@@ -86,3 +86,20 @@ def test_build_ssp_is_byte_reproducible(tmp_path):
         assert infos[0].filename == "SystemStructure.ssd"
         assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
         assert all(i.compress_type == zipfile.ZIP_STORED for i in infos if i.filename.endswith(".fmu"))
+
+
+def test_the_fmi3_edition_repackages_to_the_same_bytes(tmp_path):
+    """package-fmu3 writes the same reproducible zip, with the FMI 3.0 platform folder."""
+    packager, library = RELEASE / "package-fmu3", RELEASE / "libTwoAxleRailVehicleFmi3.so"
+    shipped = FMU_DIR / "TwoAxleRailVehicle-fmi3.fmu"
+    require(packager, library, shipped)
+    again = tmp_path / "again.fmu"
+    r = subprocess.run([str(packager), "--binary", str(library), "--out", str(again)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "x86_64-linux" in r.stdout, r.stderr
+    assert again.read_bytes() == shipped.read_bytes()
+    with zipfile.ZipFile(again) as z:
+        infos = z.infolist()
+        assert [i.filename for i in infos] == ["modelDescription.xml", "binaries/x86_64-linux/TwoAxleRailVehicle.so", "documentation/index.html"]
+        assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
+    r = subprocess.run([str(packager), "--binary", str(FMU_DIR / "TwoAxleRailVehicle.fmu"), "--out", str(tmp_path / "x.fmu")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "not a shared library" in r.stderr
