@@ -16,7 +16,7 @@ use crate::instance::Instance;
 use crate::logger::{Category, Logger};
 use crate::model::{Interface, Model, Success};
 use crate::resource;
-use crate::snapshot::Snapshot;
+use crate::slot;
 use crate::state::{Function, State};
 use crate::table::TableCache;
 use crate::variable::Type;
@@ -359,113 +359,46 @@ pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
     })
 }
 
-/// Puts `snapshot` into the host's slot: a new state if the slot is NULL,
-/// else the state it holds is overwritten (FMI 2.0, 2.1.8).
-///
-/// # Safety
-/// `slot` is valid and holds NULL or a state this FMU made.
-unsafe fn store<M: Model>(slot: *mut fmi2FMUstate, snapshot: Snapshot<M>) {
-    // SAFETY: per the contract.
-    let slot = unsafe { &mut *slot };
-    if slot.is_null() {
-        *slot = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate;
-    } else {
-        // SAFETY: a non-NULL slot holds a Snapshot<M> made by Box::into_raw here.
-        unsafe { *(*slot as *mut Snapshot<M>) = snapshot };
-    }
-}
-
 /// # Safety
 /// `state` points to an `fmi2FMUstate` that is NULL or one this FMU made.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call_ok::<M>(c, Function::FmuState, "fmi2GetFMUstate", |comp| {
-        if state.is_null() {
-            return Err("argument FMUstate is NULL".into());
-        }
-        // SAFETY: `state` is the host's valid slot.
-        unsafe { store(state, comp.instance.capture()) };
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi2GetFMUstate", |comp| unsafe { slot::get(&comp.instance, state) })
 }
 
 /// # Safety
 /// `state` is one this FMU made and has not freed.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    call_ok::<M>(c, Function::FmuState, "fmi2SetFMUstate", |comp| {
-        if state.is_null() {
-            return Err("argument FMUstate is NULL".into());
-        }
-        // SAFETY: the host passes a state from fmi2GetFMUstate / fmi2DeSerializeFMUstate of this FMU.
-        let snapshot = unsafe { &*(state as *const Snapshot<M>) };
-        comp.instance.restore(snapshot);
-        Ok(())
-    })
+    // SAFETY: the host passes a state from fmi2GetFMUstate / fmi2DeSerializeFMUstate of this FMU.
+    call_ok::<M>(c, Function::FmuState, "fmi2SetFMUstate", |comp| unsafe { slot::set(&mut comp.instance, state) })
 }
 
 /// # Safety
 /// `state` points to NULL or to a state this FMU made.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call_ok::<M>(c, Function::FmuState, "fmi2FreeFMUstate", |_| {
-        if state.is_null() {
-            return Ok(());
-        }
-        // SAFETY: valid pointer to the host's slot.
-        let slot = unsafe { &mut *state };
-        if !slot.is_null() {
-            // SAFETY: made by Box::into_raw in this FMU and freed once.
-            drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });
-            *slot = ptr::null_mut();
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi2FreeFMUstate", |_| unsafe { slot::free::<M>(state) })
 }
 
 /// # Safety
 /// `state` is a state this FMU made; `size` is writable.
 pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    call_ok::<M>(c, Function::FmuState, "fmi2SerializedFMUstateSize", |comp| {
-        if state.is_null() || size.is_null() {
-            return Err("argument FMUstate or size is NULL".into());
-        }
-        // SAFETY: a state this FMU made; `size` is writable.
-        unsafe { *size = comp.instance.serialize(&*(state as *const Snapshot<M>)).len() };
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi2SerializedFMUstateSize", |comp| unsafe { slot::serialized_size(&comp.instance, state, size) })
 }
 
 /// # Safety
 /// `state` is a state this FMU made; `bytes` has room for `size` bytes.
 pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
-    call_ok::<M>(c, Function::FmuState, "fmi2SerializeFMUstate", |comp| {
-        if state.is_null() {
-            return Err("argument FMUstate is NULL".into());
-        }
-        // SAFETY: a state this FMU made.
-        let data = comp.instance.serialize(unsafe { &*(state as *const Snapshot<M>) });
-        if size < data.len() {
-            return Err(format!("size = {size} is too small: the serialised state needs {} bytes (fmi2SerializedFMUstateSize)", data.len()));
-        }
-        // SAFETY: `bytes` has room for `size` >= data.len() bytes.
-        let out = unsafe { output_slice(bytes as *mut u8, data.len(), "serializedState") }?;
-        out.copy_from_slice(&data);
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi2SerializeFMUstate", |comp| unsafe { slot::serialize(&comp.instance, state, bytes as *mut u8, size) })
 }
 
 /// # Safety
 /// `bytes` holds `size` bytes; `state` points to a writable slot.
 pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
-    call_ok::<M>(c, Function::FmuState, "fmi2DeSerializeFMUstate", |comp| {
-        if state.is_null() {
-            return Err("argument FMUstate is NULL".into());
-        }
-        // SAFETY: `bytes` holds `size` bytes.
-        let data = unsafe { input_slice(bytes as *const u8, size, "serializedState") }?;
-        let snapshot = comp.instance.deserialize(data)?;
-        // SAFETY: `state` is the host's valid slot.
-        unsafe { store(state, snapshot) };
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi2DeSerializeFMUstate", |comp| unsafe { slot::deserialize(&comp.instance, bytes as *const u8, size, state) })
 }
 
 /// # Safety

@@ -27,6 +27,7 @@ pub mod model;
 pub mod package;
 pub mod platform;
 mod resource;
+pub mod slot;
 pub mod snapshot;
 pub mod state;
 pub mod table;

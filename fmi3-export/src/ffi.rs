@@ -16,7 +16,7 @@ use fmi_sys::fmi3::*;
 use fmi2_export::ffi::{c_str, input_slice, output_slice};
 use fmi2_export::instance::Instance;
 use fmi2_export::logger::Category;
-use fmi2_export::snapshot::Snapshot;
+use fmi2_export::slot;
 use fmi2_export::{Interface, Model, State, Success, TableCache, Type};
 
 use crate::logger::Logger;
@@ -41,7 +41,14 @@ const FATAL: fmi3Status = fmi3Status_fmi3Fatal;
 
 /// The reused instance words a few messages in FMI 2.0 names: these are their FMI 3.0 ones.
 fn in_fmi3_terms(message: String) -> String {
-    const NAMES: [(&str, &str); 4] = [("fmi2SetContinuousStates", "fmi3SetContinuousStates"), ("vUnknown_ref", "unknowns"), ("vKnown_ref", "knowns"), ("dvKnown", "seed")];
+    const NAMES: [(&str, &str); 6] = [
+        ("fmi2SetContinuousStates", "fmi3SetContinuousStates"),
+        ("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize"),
+        ("FMUstate", "FMUState"),
+        ("vUnknown_ref", "unknowns"),
+        ("vKnown_ref", "knowns"),
+        ("dvKnown", "seed"),
+    ];
     if !NAMES.iter().any(|(old, _)| message.contains(old)) {
         return message;
     }
@@ -422,112 +429,48 @@ pub unsafe fn refuse_type<M: Model>(c: fmi3Instance, name: &str, setter: bool, t
 
 // -------------------------------------------------------------- FMU states
 
-/// Puts `snapshot` into the host's slot: a new state if the slot is NULL,
-/// else the state it holds is overwritten (FMI 3.0, 2.2.6.4).
-///
-/// # Safety
-/// `slot` is valid and holds NULL or a state this FMU made.
-unsafe fn store<M: Model>(slot: *mut fmi3FMUState, snapshot: Snapshot<M>) {
-    // SAFETY: per the contract.
-    let slot = unsafe { &mut *slot };
-    if slot.is_null() {
-        *slot = Box::into_raw(Box::new(snapshot)) as fmi3FMUState;
-    } else {
-        // SAFETY: a non-NULL slot holds a Snapshot<M> made by Box::into_raw here.
-        unsafe { *(*slot as *mut Snapshot<M>) = snapshot };
-    }
-}
+// The bodies are the FMI 2.0 edition's (fmi2_export::slot): the states and their bytes are the same.
 
 /// # Safety
 /// `state` points to an `fmi3FMUState` that is NULL or one this FMU made.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    call_ok::<M>(c, Function::FmuState, "fmi3GetFMUState", |comp| {
-        if state.is_null() {
-            return Err("argument FMUState is NULL".into());
-        }
-        // SAFETY: `state` is the host's valid slot.
-        unsafe { store(state, comp.instance.capture()) };
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi3GetFMUState", |comp| unsafe { slot::get(&comp.instance, state) })
 }
 
 /// # Safety
 /// `state` is one this FMU made and has not freed.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
-    call_ok::<M>(c, Function::FmuState, "fmi3SetFMUState", |comp| {
-        if state.is_null() {
-            return Err("argument FMUState is NULL".into());
-        }
-        // SAFETY: the host passes a state from fmi3GetFMUState / fmi3DeserializeFMUState of this FMU.
-        comp.instance.restore(unsafe { &*(state as *const Snapshot<M>) });
-        Ok(())
-    })
+    // SAFETY: the host passes a state from fmi3GetFMUState / fmi3DeserializeFMUState of this FMU.
+    call_ok::<M>(c, Function::FmuState, "fmi3SetFMUState", |comp| unsafe { slot::set(&mut comp.instance, state) })
 }
 
 /// # Safety
 /// `state` points to NULL or to a state this FMU made.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    call_ok::<M>(c, Function::FmuState, "fmi3FreeFMUState", |_| {
-        if state.is_null() {
-            return Ok(());
-        }
-        // SAFETY: valid pointer to the host's slot.
-        let slot = unsafe { &mut *state };
-        if !slot.is_null() {
-            // SAFETY: made by Box::into_raw in this FMU and freed once.
-            drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });
-            *slot = ptr::null_mut();
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi3FreeFMUState", |_| unsafe { slot::free::<M>(state) })
 }
 
 /// # Safety
 /// `state` is a state this FMU made; `size` is writable.
 pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi3Instance, state: fmi3FMUState, size: *mut usize) -> fmi3Status {
-    call_ok::<M>(c, Function::FmuState, "fmi3SerializedFMUStateSize", |comp| {
-        if state.is_null() || size.is_null() {
-            return Err("argument FMUState or size is NULL".into());
-        }
-        // SAFETY: a state this FMU made; `size` is writable.
-        unsafe { *size = comp.instance.serialize(&*(state as *const Snapshot<M>)).len() };
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi3SerializedFMUStateSize", |comp| unsafe { slot::serialized_size(&comp.instance, state, size) })
 }
 
 /// # Safety
 /// `state` is a state this FMU made; `bytes` has room for `size` bytes.
 pub unsafe fn serialize_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState, bytes: *mut fmi3Byte, size: usize) -> fmi3Status {
-    call_ok::<M>(c, Function::FmuState, "fmi3SerializeFMUState", |comp| {
-        if state.is_null() {
-            return Err("argument FMUState is NULL".into());
-        }
-        // SAFETY: a state this FMU made.
-        let data = comp.instance.serialize(unsafe { &*(state as *const Snapshot<M>) });
-        if size < data.len() {
-            return Err(format!("size = {size} is too small: the serialised state needs {} bytes (fmi3SerializedFMUStateSize)", data.len()));
-        }
-        // SAFETY: `bytes` has room for `size` >= data.len() bytes.
-        let out = unsafe { output_slice(bytes, data.len(), "serializedState") }?;
-        out.copy_from_slice(&data);
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi3SerializeFMUState", |comp| unsafe { slot::serialize(&comp.instance, state, bytes, size) })
 }
 
 /// # Safety
 /// `bytes` holds `size` bytes; `state` points to a writable slot.
 pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi3Instance, bytes: *const fmi3Byte, size: usize, state: *mut fmi3FMUState) -> fmi3Status {
-    call_ok::<M>(c, Function::FmuState, "fmi3DeserializeFMUState", |comp| {
-        if state.is_null() {
-            return Err("argument FMUState is NULL".into());
-        }
-        // SAFETY: `bytes` holds `size` bytes.
-        let data = unsafe { input_slice(bytes, size, "serializedState") }?;
-        let snapshot = comp.instance.deserialize(data)?;
-        // SAFETY: `state` is the host's valid slot.
-        unsafe { store(state, snapshot) };
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    call_ok::<M>(c, Function::FmuState, "fmi3DeserializeFMUState", |comp| unsafe { slot::deserialize(&comp.instance, bytes, size, state) })
 }
 
 // ------------------------------------------------------------- derivatives

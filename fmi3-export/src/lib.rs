@@ -34,3 +34,33 @@ pub use fmi_sys;
 pub fn time_value_reference<B>(table: &fmi2_export::Table<B>) -> u32 {
     table.variables().len() as u32
 }
+
+#[cfg(test)]
+mod tests {
+    use fmi2_export::{Causality, Description, Range, Table, TableBuilder, Type};
+
+    /// A small table of every kind of row: u (input), k, n, on, file (parameters
+    /// of each type), x and der(x) (a state), y (an output); time is then 8.
+    pub fn table() -> Table<()> {
+        let mut b = TableBuilder::default();
+        b.input("u", "m", "an input", ());
+        b.parameter("k", "N/m", 2.5, Range::NonNegative, "a parameter", ());
+        b.push("n", Causality::Parameter, Type::Integer, "", "a count", Some(1.0), Some(Range::Integer(0, 3)), ());
+        b.push("on", Causality::Parameter, Type::Boolean, "", "a switch", Some(1.0), None, ());
+        b.string_parameter("file", "a&b", "a name", ());
+        b.state("x", "m", "m/s", 0.01, "a state", (), ());
+        b.output("y", "s", "an output", ());
+        Table::new(Description {
+            model_identifier: "M",
+            description: "test".into(),
+            version: "0",
+            default_experiment: (1.0, 0.1),
+            can_interpolate_inputs: false,
+            state_magic: *b"TESTTEST",
+            state_version: 1,
+            display_units: vec![],
+            guid: None,
+            variables: b.build(),
+        })
+    }
+}

@@ -55,37 +55,19 @@ pub fn check_count(n_value_references: usize, n_values: usize) -> Result<(), Str
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::{Description, Range, TableBuilder};
-
-    fn table() -> Table<()> {
-        let mut b = TableBuilder::default();
-        b.input("u", "m", "an input", ());
-        b.parameter("k", "N/m", 1.0, Range::NonNegative, "a parameter", ());
-        b.push("n", fmi2_export::Causality::Parameter, Type::Integer, "", "a count", Some(1.0), Some(Range::Integer(0, 3)), ());
-        Table::new(Description {
-            model_identifier: "M",
-            description: String::new(),
-            version: "0",
-            default_experiment: (1.0, 0.1),
-            can_interpolate_inputs: false,
-            state_magic: *b"TESTTEST",
-            state_version: 1,
-            display_units: vec![],
-            guid: None,
-            variables: b.build(),
-        })
-    }
+    use crate::tests::table;
 
     #[test]
     fn types_are_checked_in_fmi3_names_and_time_is_a_float64() {
         let t = table();
-        assert_eq!(check(&t, &[0, 1, 3], "Float64"), Ok(()), "time (value reference 3) is a Float64");
+        assert_eq!(check(&t, &[0, 1, 8], "Float64"), Ok(()), "time (value reference 8) is a Float64");
         assert_eq!(check(&t, &[2], "Int32"), Ok(()));
         assert_eq!(check(&t, &[0], "Float32").unwrap_err(), "variable u (value reference 0) is of type Float64, not Float32");
         assert_eq!(check(&t, &[1, 2], "Float64").unwrap_err(), "variable n (value reference 2) is of type Int32, not Float64");
-        let e = check(&t, &[4], "Float64").unwrap_err();
-        assert!(e.contains("value reference 4 is unknown") && e.contains("0 to 3"), "{e}");
-        assert_eq!(variable_name(&t, 3), Some("time"));
+        let e = check(&t, &[9], "Float64").unwrap_err();
+        assert!(e.contains("value reference 9 is unknown") && e.contains("0 to 8"), "{e}");
+        assert_eq!(check(&t, &[4], "String"), Ok(()));
+        assert_eq!(variable_name(&t, 8), Some("time"));
         assert!(check_count(2, 3).unwrap_err().contains("nValues = 3"));
     }
 }

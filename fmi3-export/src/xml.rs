@@ -124,30 +124,7 @@ pub fn model_description_xml<B>(table: &Table<B>, dependencies: &[(u32, Vec<u32>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::{Description, Range, TableBuilder};
-
-    fn table() -> Table<()> {
-        let mut b = TableBuilder::default();
-        b.input("u", "m", "an input", ());
-        b.parameter("k", "N/m", 2.5, Range::NonNegative, "a parameter", ());
-        b.push("n", Causality::Parameter, Type::Integer, "", "a count", Some(1.0), Some(Range::Integer(0, 3)), ());
-        b.push("on", Causality::Parameter, Type::Boolean, "", "a switch", Some(1.0), None, ());
-        b.string_parameter("file", "a&b", "a name", ());
-        b.state("x", "m", "m/s", 0.01, "a state", (), ());
-        b.output("y", "s", "an output", ());
-        Table::new(Description {
-            model_identifier: "M",
-            description: "test".into(),
-            version: "0",
-            default_experiment: (1.0, 0.1),
-            can_interpolate_inputs: false,
-            state_magic: *b"TESTTEST",
-            state_version: 1,
-            display_units: vec![],
-            guid: None,
-            variables: b.build(),
-        })
-    }
+    use crate::tests::table;
 
     #[test]
     fn variables_are_typed_elements_and_time_is_independent() {

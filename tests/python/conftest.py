@@ -34,13 +34,12 @@ def fmu3_file(tmp_path_factory) -> fh.FmuFile:
     return fh.FmuFile.open(path, str(tmp_path_factory.mktemp("fmu3")))
 
 
-@pytest.fixture
-def instance(fmu_file):
-    """Factory of fresh instances, all freed at the end of the test."""
+def instances(make_one):
+    """A fixture's body: a factory of fresh instances (``make_one(**kw)``), all freed at the end of the test."""
     made = []
 
     def make(**kw):
-        inst = fh.Instance(fmu_file, **kw)
+        inst = make_one(**kw)
         made.append(inst)
         return inst
 
@@ -50,6 +49,18 @@ def instance(fmu_file):
             inst.free()
         except Exception:   # a crashed instance must not hide the test result
             pass
+
+
+@pytest.fixture
+def instance(fmu_file):
+    """Factory of fresh instances, all freed at the end of the test."""
+    yield from instances(lambda **kw: fh.Instance(fmu_file, **kw))
+
+
+@pytest.fixture
+def instance3(fmu3_file):
+    """Factory of fresh instances of the FMI 3.0 edition (Model Exchange with me=True), freed at the end."""
+    yield from instances(lambda me=False, **kw: (fh.MeInstance3 if me else fh.Instance3)(fmu3_file, **kw))
 
 
 # ---------------------------------------------------------------- all FMUs

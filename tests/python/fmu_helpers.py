@@ -448,6 +448,41 @@ class MeInstance(Instance):
         return st, np.array(out[:n])
 
 
+def jacobian(inst, unknowns, knowns):
+    """The matrix d(unknowns)/d(knowns), a column per known, from the instance's directional derivatives."""
+    cols = []
+    for k in knowns:
+        st, col = inst.directional(unknowns, [k], [1.0])
+        assert st == OK, inst.errors()
+        cols.append(col)
+    return np.array(cols).T
+
+
+def assert_threads_equal_serial_runs(run, n):
+    """``run(k)`` for k < n one after the other, then all at once in n threads
+    (``run(k, barrier)`` waits at the barrier after initialisation): each
+    threaded result equals its serial one bit for bit."""
+    serial = [run(k) for k in range(n)]
+    results, errors = [None] * n, []
+    barrier = threading.Barrier(n)
+
+    def worker(k):
+        try:
+            results[k] = run(k, barrier)
+        except BaseException as e:
+            errors.append(repr(e))
+            barrier.abort()
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(n)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=120)
+    assert not errors, errors
+    for k in range(n):
+        assert np.array_equal(results[k], serial[k]), k
+
+
 def directional(inst: Instance, unknowns, knowns, seeds):
     """fmi2GetDirectionalDerivative on any instance: (status, values)."""
     return MeInstance.directional(inst, unknowns, knowns, seeds)

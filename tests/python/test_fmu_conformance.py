@@ -390,22 +390,4 @@ def test_instances_in_threads_equal_their_serial_runs(any_fmu):
         finally:
             inst.free()
 
-    serial = [run(k) for k in range(len(configs))]
-    results, errors = [None] * len(configs), []
-    barrier = threading.Barrier(len(configs))
-
-    def worker(k):
-        try:
-            results[k] = run(k, barrier)
-        except BaseException as e:
-            errors.append(repr(e))
-            barrier.abort()
-
-    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(configs))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not errors, errors
-    for k in range(len(configs)):
-        assert np.array_equal(results[k], serial[k]), k
+    fh.assert_threads_equal_serial_runs(run, len(configs))

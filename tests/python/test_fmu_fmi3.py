@@ -29,24 +29,6 @@ H = 1e-3
 TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
 
 
-@pytest.fixture
-def make3(fmu3_file):
-    """Instances of the FMI 3.0 edition (Co-Simulation, or Model Exchange with me=True), freed at the end."""
-    made = []
-
-    def make(me=False, **kw):
-        inst = (fh.MeInstance3 if me else fh.Instance3)(fmu3_file, **kw)
-        made.append(inst)
-        return inst
-
-    yield make
-    for inst in made:
-        try:
-            inst.free()
-        except Exception:
-            pass
-
-
 def names(f, causality):
     return [v.name for v in f.md.modelVariables if v.causality == causality]
 
@@ -190,15 +172,6 @@ def test_cvode_through_fmi3_model_exchange_equals_exact_cosimulation(fmu_file, f
 LY6LX2 = {"lateralLayout": 6, "ksy": 3e5, "bsy": 5e3, "bsyp": 1e3, "longitudinalLayout": 2, "ksx": 5e6}
 
 
-def jacobian(inst, unknowns, knowns):
-    cols = []
-    for k in knowns:
-        st, col = inst.directional(unknowns, [k], [1.0])
-        assert st == OK, inst.errors()
-        cols.append(col)
-    return np.array(cols).T
-
-
 def at_a_moving_point(inst, f, params):
     """Model Exchange instance started with params, at a random state and input."""
     rng = np.random.default_rng(5)
@@ -210,15 +183,15 @@ def at_a_moving_point(inst, f, params):
     assert inst.set_real(inputs, list(rng.normal(size=len(inputs)) * 1e-3)) == OK
 
 
-def test_directional_derivatives_equal_fmi2s_and_the_adjoint_is_their_transpose(fmu_file, fmu3_file, make3):
-    two, three = fh.MeInstance(fmu_file), make3(me=True)
+def test_directional_derivatives_equal_fmi2s_and_the_adjoint_is_their_transpose(fmu_file, fmu3_file, instance3):
+    two, three = fh.MeInstance(fmu_file), instance3(me=True)
     try:
         for inst, f in [(two, fmu_file), (three, fmu3_file)]:
             at_a_moving_point(inst, f, LY6LX2)
         states = fh.state_names(fmu_file)
         unknowns = [n for n in names(fmu_file, "output") if n != "carbody.ayRms"] + [f"der({n})" for n in states]
         knowns = states + names(fmu_file, "input")
-        j2, j3 = jacobian(two, unknowns, knowns), jacobian(three, unknowns, knowns)
+        j2, j3 = fh.jacobian(two, unknowns, knowns), fh.jacobian(three, unknowns, knowns)
         assert np.max(np.abs(j3 - j2)) <= 1e-12 * np.max(np.abs(j2))
         seed = np.random.default_rng(9).normal(size=len(unknowns))
         st, adjoint = three.adjoint(unknowns, knowns, list(seed))
@@ -232,17 +205,17 @@ def test_directional_derivatives_equal_fmi2s_and_the_adjoint_is_their_transpose(
         two.free()
 
 
-def test_state_jacobian_is_the_reference_models_matrix(fmu3_file, make3):
+def test_state_jacobian_is_the_reference_models_matrix(fmu3_file, instance3):
     ref = rm.Vehicle({})
-    inst = make3(me=True)
+    inst = instance3(me=True)
     inst.start({})
     used = [n for n in fh.state_names(fmu3_file) if n[6:] in ["y1", "psi1", "y2", "psi2", "yv", "psiv", "dy1", "dpsi1", "dy2", "dpsi2", "dyv", "dpsiv"]]
-    a = jacobian(inst, [f"der({n})" for n in used], used)
+    a = fh.jacobian(inst, [f"der({n})" for n in used], used)
     assert np.max(np.abs(a - ref.A[:12, :12])) <= 1e-12 * np.max(np.abs(ref.A[:12, :12]))
 
 
-def test_cosimulation_derivatives_are_with_respect_to_inputs(make3):
-    inst = make3()
+def test_cosimulation_derivatives_are_with_respect_to_inputs(instance3):
+    inst = instance3()
     assert inst.initialize({"Kx": 2e6}) == OK
     st, d = inst.directional(["carbody.ay"], ["track1.curvature"], [1.0])
     assert st == OK and d[0] != 0.0
@@ -268,16 +241,16 @@ ME_SEQUENCES = {
 
 
 @pytest.mark.parametrize("sequence", list(SEQUENCES) + list(ME_SEQUENCES))
-def test_illegal_call_sequences_are_refused(make3, sequence):
-    inst = make3(me=sequence in ME_SEQUENCES)
+def test_illegal_call_sequences_are_refused(instance3, sequence):
+    inst = instance3(me=sequence in ME_SEQUENCES)
     function, st = {**SEQUENCES, **ME_SEQUENCES}[sequence](inst)
     assert st == ERROR
     text = error_text(inst)
     assert function in text and ("illegal call" in text or "fixed parameter" in text), text
 
 
-def test_the_model_exchange_sequence_of_an_event_free_fmu(make3):
-    inst = make3(me=True)
+def test_the_model_exchange_sequence_of_an_event_free_fmu(instance3):
+    inst = instance3(me=True)
     n = fh.c_size_t(99)
     assert inst._call("fmi3GetNumberOfContinuousStates", fh.byref(n)) == OK and n.value == 19
     assert inst._call("fmi3GetNumberOfEventIndicators", fh.byref(n)) == OK and n.value == 0
@@ -298,7 +271,7 @@ def test_refused_instantiations_say_why(fmu3_file):
         assert needle in "\n".join(m for (_, _, m) in fh.LOGS.get(name))
 
 
-def test_what_this_fmu_does_not_offer_is_refused_with_its_reason(make3):
+def test_what_this_fmu_does_not_offer_is_refused_with_its_reason(instance3):
     calls = [
         ("fmi3EnterConfigurationMode", (), "Configuration Mode"),
         ("fmi3EnterStepMode", (), "hasEventMode = false"),
@@ -306,23 +279,23 @@ def test_what_this_fmu_does_not_offer_is_refused_with_its_reason(make3):
         ("fmi3EvaluateDiscreteStates", (), "providesEvaluateDiscreteStates"),
     ]
     for function, args, needle in calls:
-        inst = make3()
+        inst = instance3()
         assert inst.initialize() == OK
         assert inst._call(function, *args) == ERROR, function
         assert needle in error_text(inst), function
-    inst = make3()
+    inst = instance3()
     assert inst.initialize() == OK
     vr = inst._vrs(["carbody.ay"])
     assert inst._call("fmi3GetFloat32", vr, 1, (fh.ctypes.c_float * 1)(), 1) == ERROR
     assert "variable carbody.ay (value reference" in error_text(inst) and "of type Float64, not Float32" in error_text(inst)
-    inst = make3()
+    inst = instance3()
     assert inst.initialize() == OK
     assert inst._call("fmi3GetOutputDerivatives", vr, 1, (fh.ctypes.c_int32 * 1)(1), (fh.c_double * 1)(), 1) == ERROR
     assert "maxOutputDerivativeOrder = 0" in error_text(inst)
 
 
-def running(make3, steps=20, params=None):
-    inst = make3()
+def running(instance3, steps=20, params=None):
+    inst = instance3()
     assert inst.initialize(params or {"Kx": 1.5e6, "csy": 2e4}) == OK, inst.errors()
     drive(inst, steps)
     return inst
@@ -351,8 +324,8 @@ def drive(inst, n):
     (lambda i: i.do_step(-H), ("communicationStepSize", None)),
     (lambda i: i.do_step(H, t=0.5), ("currentCommunicationPoint", 0.5)),
 ])
-def test_refused_values_name_what_was_wrong_and_change_nothing(make3, call, needle):
-    inst = running(make3)
+def test_refused_values_name_what_was_wrong_and_change_nothing(instance3, call, needle):
+    inst = running(instance3)
     before = inst.reals(reals(inst.f))
     assert call(inst) == ERROR
     text = error_text(inst)
@@ -361,23 +334,23 @@ def test_refused_values_name_what_was_wrong_and_change_nothing(make3, call, need
     assert np.array_equal(inst.reals(reals(inst.f)), before), "a refused call changed nothing"
 
 
-def test_out_of_range_parameters_are_refused_by_name_and_value(make3):
-    inst = make3()
+def test_out_of_range_parameters_are_refused_by_name_and_value(instance3):
+    inst = instance3()
     assert inst.setup() == OK
     assert inst.set_real(["V"], [-1.0]) == ERROR
     assert mentions_name(error_text(inst), "V") and mentions_value(error_text(inst), -1.0)
-    inst = make3()
+    inst = instance3()
     assert inst.set_integer(["lateralLayout"], [7]) == ERROR and mentions_name(error_text(inst), "lateralLayout")
 
 
-def test_time_is_the_independent_variable_and_steps_report_no_event(make3):
-    inst = running(make3, steps=7)
+def test_time_is_the_independent_variable_and_steps_report_no_event(instance3):
+    inst = running(instance3, steps=7)
     assert inst.reals(["time"])[0] == pytest.approx(7 * H, rel=1e-12)
     assert inst.step_flags == [False, False, False] and inst.last_successful_time.value == inst.reals(["time"])[0]
 
 
-def test_a_saved_state_continues_identically_and_serialises(make3):
-    a = running(make3, steps=200)
+def test_a_saved_state_continues_identically_and_serialises(instance3):
+    a = running(instance3, steps=200)
     t = a.time
     st, s = a.get_state()
     assert st == OK
@@ -387,7 +360,7 @@ def test_a_saved_state_continues_identically_and_serialises(make3):
     assert np.array_equal(drive(a, 100), first)
     st, data = a.serialize(s)
     assert st == OK and data
-    b = make3()
+    b = instance3()
     assert b.initialize({}) == OK
     st, s2 = b.deserialize(data)
     assert st == OK and b.set_state(s2) == OK, b.errors()
@@ -399,7 +372,7 @@ def test_a_saved_state_continues_identically_and_serialises(make3):
         assert b.deserialize(blob)[0] == ERROR and b.errors()
 
 
-def test_an_fmi2_state_continues_in_the_fmi3_edition(fmu_file, make3):
+def test_an_fmi2_state_continues_in_the_fmi3_edition(fmu_file, instance3):
     """One model, one token: a serialised FMI 2.0 Co-Simulation state runs on in FMI 3.0 bit for bit."""
     a = fh.Instance(fmu_file)
     try:
@@ -411,7 +384,7 @@ def test_an_fmi2_state_continues_in_the_fmi3_edition(fmu_file, make3):
         ref = drive(a, 50)
     finally:
         a.free()
-    b = make3()
+    b = instance3()
     assert b.initialize({}) == OK
     st, s3 = b.deserialize(data)
     assert st == OK and b.set_state(s3) == OK, b.errors()
@@ -419,17 +392,17 @@ def test_an_fmi2_state_continues_in_the_fmi3_edition(fmu_file, make3):
     assert np.array_equal(drive(b, 50), ref)
 
 
-def test_the_rear_delay_is_the_masters_in_model_exchange(make3):
-    inst = make3(me=True)
+def test_the_rear_delay_is_the_masters_in_model_exchange(instance3):
+    inst = instance3(me=True)
     assert inst.setup() == OK
     assert inst.set_boolean(["delayRearInputs"], [True]) == ERROR
     assert "Transport Delay" in error_text(inst)
-    cs = make3()
+    cs = instance3()
     assert cs.setup() == OK and cs.set_boolean(["delayRearInputs"], [True]) == OK
 
 
-def test_log_categories_select_messages(make3):
-    inst = running(make3)
+def test_log_categories_select_messages(instance3):
+    inst = running(instance3)
     inst.clear_log()
     arr = (fh.ctypes.c_char_p * 2)(b"logCalls", b"logStatusError")
     assert inst._call("fmi3SetDebugLogging", True, 2, arr) == OK
@@ -457,21 +430,4 @@ def test_instances_in_threads_equal_their_serial_runs(fmu3_file):
         finally:
             inst.free()
 
-    serial = [run(k) for k in range(len(configs))]
-    results, errors = [None] * len(configs), []
-    barrier = threading.Barrier(len(configs))
-
-    def worker(k):
-        try:
-            results[k] = run(k, barrier)
-        except BaseException as e:
-            errors.append(repr(e))
-            barrier.abort()
-
-    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(configs))]
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join(timeout=120)
-    assert not errors, errors
-    assert all(np.array_equal(r, s) for r, s in zip(results, serial))
+    fh.assert_threads_equal_serial_runs(run, len(configs))

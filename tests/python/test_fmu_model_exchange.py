@@ -81,13 +81,7 @@ def test_cvode_on_track110_equals_exact_cosimulation(fmu_files):
 
 
 # ------------------------------------------------- directional derivatives
-def jacobian(inst, unknowns, knowns):
-    cols = []
-    for k in knowns:
-        st, col = inst.directional(unknowns, [k], [1.0])
-        assert st == OK, inst.errors()
-        cols.append(col)
-    return np.array(cols).T
+jacobian = fh.jacobian
 
 
 LAYOUTS = {"Ly1Lx1": {}, "Ly2": {"lateralLayout": 2, "bsyp": 1e3},
