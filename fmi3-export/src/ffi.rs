@@ -232,6 +232,7 @@ pub unsafe fn set_debug_logging<M: Model>(c: fmi3Instance, logging_on: bool, n: 
 
 pub fn enter_initialization_mode<M: Model>(c: fmi3Instance, start_time: f64, stop_time_defined: bool, stop_time: f64) -> fmi3Status {
     call_ok::<M>(c, Function::EnterInitializationMode, "fmi3EnterInitializationMode", |comp| {
+        // Negated so that a NaN stop time is refused too.
         if stop_time_defined && !(stop_time >= start_time) {
             return Err(format!("stopTime = {stop_time} is not allowed: it must be >= startTime = {start_time}"));
         }
@@ -325,6 +326,7 @@ pub unsafe fn set_float64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReferen
 ///
 /// # Safety
 /// `vr` holds `n_vr` value references, `values` room for `n_values` values.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn get_values<M: Model, T>(c: fmi3Instance, name: &str, ty: Type, vr: *const fmi3ValueReference, n_vr: usize, values: *mut T, n_values: usize, convert: fn(f64) -> T) -> fmi3Status {
     call_ok::<M>(c, Function::GetValue, name, |comp| {
         types::check_count(n_vr, n_values)?;
@@ -344,6 +346,7 @@ pub unsafe fn get_values<M: Model, T>(c: fmi3Instance, name: &str, ty: Type, vr:
 ///
 /// # Safety
 /// `vr` and `values` hold `n_vr` and `n_values` elements.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn set_values<M: Model, T: Copy>(c: fmi3Instance, name: &str, ty: Type, vr: *const fmi3ValueReference, n_vr: usize, values: *const T, n_values: usize, convert: fn(T) -> f64) -> fmi3Status {
     call_ok::<M>(c, Function::SetValue, name, |comp| {
         types::check_count(n_vr, n_values)?;
