@@ -80,6 +80,16 @@ pub enum Interface {
     ModelExchange,
 }
 
+impl Interface {
+    /// The interface as the standard names it, for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        }
+    }
+}
+
 /// A model made an FMU by [`crate::export_fmu!`].
 ///
 /// Contract: every method that returns `Err` leaves the model as it was, so
