@@ -186,6 +186,58 @@ impl Vehicle {
         Outputs { wheelsets, carbody, carbody_front: end(lc), carbody_rear: end(-lc), tgamma }
     }
 
+    /// Whether [`Vehicle::outputs`] at `x`, `u` is surely finite, from
+    /// magnitudes alone; `false` means "not known": compute them. In
+    /// floating point a result of finite numbers is infinite only by overflow.
+    /// With `K` ≥ 1 the largest coefficient ([`Vehicle::output_coefficient_bound`])
+    /// and `Z` ≥ 1 the largest entry of `x` and `u`, every intermediate of the
+    /// outputs is below `300 K⁵ Z²`: `q̈` (32 terms) ≤ `32 K Z`, a strut force
+    /// ≤ `210 K³ Z` (its parallel inerter's `a · q̈`), the yaw moment `count·Lx·F`
+    /// ≤ `210 K⁵ Z`, `Tγ` ≤ `24 K⁵ Z²`. With both at most 1e30 that is below
+    /// 1e213, rounding included: far from `f64::MAX` (1.8e308).
+    pub fn outputs_surely_finite(&self, x: &[f64], u: &Inputs) -> bool {
+        const LIMIT: f64 = 1e30;
+        // Every entry, without an early exit, so that the comparisons vectorise (NaN compares false).
+        let small = |values: &[f64]| values.iter().fold(true, |ok, v| ok & (v.abs() <= LIMIT));
+        self.output_coefficients() <= LIMIT && small(x) & small(&u.as_array()) & small(&u.ports.as_array())
+    }
+
+    /// The largest magnitude (at least 1) among the numbers [`Vehicle::outputs`]
+    /// multiplies or divides by: the acceleration rows of `[A | B | Bp]`, the
+    /// contact coefficients, lengths and their reciprocals, the struts'
+    /// coefficients; `Kx Lx² Lwx` enters as `K⁴`. Infinite if one is not finite.
+    pub(crate) fn output_coefficient_bound(&self) -> f64 {
+        let p = self.params();
+        let d = self.derived();
+        let (v, lwy, r0) = (p.speed(), p.get(Param::Lwy), p.get(Param::R0));
+        let scalars = [
+            v,
+            1.0 / v,
+            lwy,
+            r0,
+            1.0 / r0,
+            1.0 / (r0 * lwy),
+            p.get(Param::Lambda),
+            p.get(Param::Kx),
+            p.get(Param::Lx),
+            p.get(Param::Lwx),
+            p.get(Param::CarbodyHalfLength),
+            d.epsilon,
+            d.f11,
+            d.f22,
+            d.f23,
+        ];
+        let struts = self.struts().iter().flat_map(|s| {
+            let c = match s.branch {
+                crate::network::SeriesBranch::Damper { c } | crate::network::SeriesBranch::DamperInerter { c, .. } => c,
+                _ => 0.0,
+            };
+            s.a.into_iter().chain([s.count, s.stiffness, s.inertance, c])
+        });
+        let matrices = self.acceleration_columns().iter().flatten().chain(self.port_acceleration_rows());
+        scalars.into_iter().chain(struts).chain(matrices.copied()).fold(1.0, |k: f64, c| if c.is_finite() { k.max(c.abs()) } else { f64::INFINITY })
+    }
+
     /// `q̈` at state `x` and inputs `u`: rows `NQ..2NQ` of `A x + B u + Bp p`.
     /// With the ports all zero their term is skipped, so that the result is
     /// bit for bit the one without ports (adding `+0` would turn a `−0` into `+0`).
@@ -235,6 +287,55 @@ fn column_sums(columns: &[[f64; NQ]], z: &[f64]) -> [f64; NQ] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Values of ±`m` in a fixed pattern of signs.
+    fn signed(n: usize, m: f64) -> Vec<f64> {
+        (0..n).map(|k| if k % 3 == 1 { -m } else { m }).collect()
+    }
+
+    #[test]
+    fn surely_finite_outputs_are_finite_at_the_limit_for_vehicles_far_from_the_defaults() {
+        use crate::params::{Param, Parameters};
+        use crate::{Inputs, Ports};
+        // The defaults, and each positive parameter a million times larger or smaller.
+        let mut vehicles = vec![Parameters::default()];
+        for p in Param::ALL {
+            for f in [1e6, 1e-6] {
+                let mut params = Parameters::default();
+                let v = params.get(p) * f;
+                if v > 0.0 && v.is_finite() && params.set(p, v).is_ok() {
+                    vehicles.push(params);
+                }
+            }
+        }
+        let mut checked = 0;
+        for params in &vehicles {
+            let Ok(vehicle) = Vehicle::try_new(params) else { continue };
+            // At the largest state and inputs the check accepts (an unchecked
+            // Tγ of 1e30 m inputs is ~1e67 N: the bound is far from tight).
+            let x = signed(vehicle.n_states(), 1e30);
+            let u = Inputs { ports: Ports::from_array(signed(NP, 1e30).try_into().unwrap()), ..Inputs::from_array(signed(6, 1e30).try_into().unwrap()) };
+            if vehicle.outputs_surely_finite(&x, &u) {
+                let o = vehicle.outputs(&x, &u).to_array();
+                assert!(o.iter().all(|v| v.is_finite()), "{params:?}: {o:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > vehicles.len() / 2, "the check accepts most vehicles: {checked} of {}", vehicles.len());
+    }
+
+    #[test]
+    fn astronomical_values_are_not_surely_finite_and_overflow_the_wear_number() {
+        let vehicle = Vehicle::new(&crate::params::Parameters::default());
+        let x = vec![0.0; vehicle.n_states()];
+        assert!(vehicle.outputs_surely_finite(&x, &Inputs::from_array([0.01, 1e-3, 0.1, 0.01, 1e-3, 0.1])));
+        let far = Inputs::from_array([1e200, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!(!vehicle.outputs_surely_finite(&x, &far));
+        assert!(!vehicle.outputs(&x, &far).tgamma.is_finite(), "the case the full check is there for");
+        let mut nan = x.clone();
+        nan[0] = f64::NAN;
+        assert!(!vehicle.outputs_surely_finite(&nan, &Inputs::default()));
+    }
 
     #[test]
     fn the_array_form_holds_every_value_once() {

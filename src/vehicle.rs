@@ -57,6 +57,8 @@ pub struct Vehicle {
     acceleration_columns: Vec<[f64; NQ]>,
     /// Rows `NQ..2NQ` of `Bp`, row-major: the direct feedthrough of the ports into `q̈`.
     port_acceleration_rows: Vec<f64>,
+    /// The largest coefficient of the outputs (`Vehicle::output_coefficient_bound`).
+    output_coefficients: f64,
 }
 
 /// `s_i`: +1 for the front wheelset, −1 for the rear.
@@ -178,7 +180,7 @@ impl Vehicle {
         }
         // `Bp` is not checked: a non-finite entry (absurd masses or lever arms)
         // only shows when that port is non-zero, and is refused there.
-        Ok(Vehicle {
+        let mut vehicle = Vehicle {
             params: p.clone(),
             derived: d,
             struts,
@@ -193,7 +195,14 @@ impl Vehicle {
             acceleration_rows,
             acceleration_columns,
             port_acceleration_rows,
-        })
+            output_coefficients: f64::INFINITY,
+        };
+        vehicle.output_coefficients = vehicle.output_coefficient_bound();
+        Ok(vehicle)
+    }
+
+    pub(crate) fn output_coefficients(&self) -> f64 {
+        self.output_coefficients
     }
 
     pub fn params(&self) -> &Parameters {

@@ -123,7 +123,7 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
                 // SAFETY: forwarded contract.
-                unsafe { ffi::set_values::<M, _>(c, "fmi2SetReal", Type::Real, vr, n, value, ffi::from_real) }
+                unsafe { ffi::set_real::<M>(c, vr, n, value) }
             }
 
             /// # Safety

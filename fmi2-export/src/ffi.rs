@@ -290,6 +290,18 @@ pub unsafe fn set_values<M: Model, T: Copy>(c: fmi2Component, name: &str, ty: Ty
     })
 }
 
+/// `fmi2SetReal`: [`set_values`] without the converted copy (the master's every step).
+///
+/// # Safety
+/// `vr` and `values` hold `n` elements.
+pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, values: *const fmi2Real) -> fmi2Status {
+    call_ok::<M>(c, Function::SetValue, "fmi2SetReal", |comp| {
+        // SAFETY: per the function's contract.
+        let (vrs, values) = unsafe { (input_slice(vr, n, "vr")?, input_slice(values, n, "value")?) };
+        comp.instance.set(Type::Real, vrs, values)
+    })
+}
+
 /// # Safety
 /// `vr` holds `n` value references, `value` room for `n` reals.
 pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {

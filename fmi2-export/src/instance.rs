@@ -29,6 +29,9 @@ struct Spare {
     inputs_before: Vec<f64>,
     inputs_end: Vec<f64>,
     slopes: Vec<f64>,
+    /// The references of the last `get` that passed the checks, its type and
+    /// whether it holds an input: a master reads the same list every step.
+    checked_get: Option<(Type, Vec<u32>, bool)>,
 }
 
 /// Relative tolerance for `currentCommunicationPoint` against the FMU's time.
@@ -188,18 +191,31 @@ impl<M: Model> Instance<M> {
     /// Gets values of one type; every reference is checked before any value is written.
     pub fn get(&mut self, ty: Type, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
         let table = self.table.get();
-        if !table.all_of_type(vrs, ty) {
-            for &vr in vrs {
-                table.variable(vr, ty)?;
-            }
-        }
         let variables = table.variables();
-        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let v = &variables[vr as usize];
-            *out = match table.input_slot(v) {
-                Some(slot) => self.signals.inputs[slot],
-                None => self.model.get(v, &self.signals)?,
-            };
+        let has_inputs = match &self.spare.checked_get {
+            Some((t, last, has_inputs)) if *t == ty && last.as_slice() == vrs => *has_inputs,
+            _ => {
+                if !table.all_of_type(vrs, ty) {
+                    for &vr in vrs {
+                        table.variable(vr, ty)?;
+                    }
+                }
+                let has_inputs = vrs.iter().any(|&vr| table.input_slot(&variables[vr as usize]).is_some());
+                let mut last = self.spare.checked_get.take().map(|(_, v, _)| v).unwrap_or_default();
+                last.clear();
+                last.extend_from_slice(vrs);
+                self.spare.checked_get = Some((ty, last, has_inputs));
+                has_inputs
+            }
+        };
+        // The model's values in one call, then the inputs the shell keeps.
+        self.model.get_many(variables, vrs, &self.signals, values)?;
+        if has_inputs {
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+                if let Some(slot) = table.input_slot(&variables[vr as usize]) {
+                    *out = self.signals.inputs[slot];
+                }
+            }
         }
         Ok(())
     }

@@ -101,6 +101,21 @@ pub trait Model: Sized + Send + 'static {
     /// shell answers for inputs).
     fn get(&mut self, variable: &Variable<Self::Binding>, signals: &Signals) -> Result<f64, CallError>;
 
+    /// Several values in one call (`fmi2GetReal` of many references, known
+    /// and of one type, checked by the shell): `out[i]` for `vrs[i]`, an index
+    /// into `variables`. Inputs are left to the shell, which writes them
+    /// afterwards. The default asks [`Model::get`] for each; a model that
+    /// computes its outputs together reads them from that once.
+    fn get_many(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+            let v = &variables[vr as usize];
+            if v.causality != crate::Causality::Input {
+                *o = self.get(v, signals)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Takes parameters and inputs that passed the shell's checks (causality,
     /// state, range, finite inputs), all together; `signals` holds the inputs
     /// as they will be if this succeeds.

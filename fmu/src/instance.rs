@@ -13,6 +13,30 @@ use crate::delay::{DelayLine, Segment};
 use crate::snapshot::Saved;
 use railvehicle::continuous::{ContinuousVehicle, SlotMap, N_SLOTS};
 
+/// A list of value references with each one's place in the outputs' array
+/// ([`Reads::ELSEWHERE`]: asked of [`VehicleInstance::value`]).
+#[derive(Default)]
+struct Reads {
+    vrs: Vec<u32>,
+    places: Vec<u16>,
+    any_output: bool,
+}
+
+impl Reads {
+    const ELSEWHERE: u16 = u16::MAX;
+
+    /// Made for `vrs` unless it is the list of last time.
+    fn update(&mut self, vrs: &[u32], slots: &[Option<u16>]) {
+        if self.vrs.as_slice() != vrs {
+            self.vrs.clear();
+            self.vrs.extend_from_slice(vrs);
+            self.places.clear();
+            self.places.extend(vrs.iter().map(|&vr| slots.get(vr as usize).copied().flatten().unwrap_or(Reads::ELSEWHERE)));
+            self.any_output = self.places.iter().any(|&k| k != Reads::ELSEWHERE);
+        }
+    }
+}
+
 pub struct VehicleInstance {
     pub(crate) params: Parameters,
     pub(crate) delay_rear: bool,
@@ -24,6 +48,8 @@ pub struct VehicleInstance {
     flat: [f64; Outputs::LEN],
     /// For each value reference of an output, its place in `flat`.
     slots: Vec<Option<u16>>,
+    /// The places of the last list of references read together (a master reads the same every step).
+    reads: Reads,
     /// Largest real eigenvalue part and critical speed, computed when asked.
     stability: Option<f64>,
     critical: Option<Result<f64, NoEigenvalues>>,
@@ -81,8 +107,14 @@ impl VehicleInstance {
 
     /// [`Self::first_non_finite_signal`] for the inputs `inputs` at `time`.
     fn first_non_finite(&mut self, inputs: &[f64], time: f64) -> Option<(String, f64)> {
-        // The usual answer, cheaply: a finite sum of every output and input means each is finite.
+        // The usual answer without computing the outputs: state and inputs
+        // of ordinary size (the outputs wait for a get, computed once).
         let ay_rms = self.sim.ay_rms();
+        let effective = self.effective_inputs(inputs, time);
+        if ay_rms.is_finite() && self.sim.vehicle().outputs_surely_finite(&self.sim.state().x, &effective) {
+            return None;
+        }
+        // Next cheapest: a finite sum of every output and input means each is finite.
         let sum = self.outputs(inputs, time).sum() + ay_rms + inputs.iter().sum::<f64>();
         if sum.is_finite() {
             return None;
@@ -302,7 +334,7 @@ impl Model for VehicleInstance {
                 slots[v.value_reference as usize] = q.eval(&numbered).map(|k| k as u16);
             }
         }
-        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), outputs: None, flat: [0.0; Outputs::LEN], slots, stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
+        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), outputs: None, flat: [0.0; Outputs::LEN], slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
@@ -311,6 +343,34 @@ impl Model for VehicleInstance {
             return Ok(self.flat[usize::from(*k)]);
         }
         self.value(v.binding, &v.name, &signals.inputs, signals.time)
+    }
+
+    /// The outputs from their array, computed once for the call.
+    fn get_many(&mut self, variables: &[Variable<Binding>], vrs: &[u32], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        let mut reads = std::mem::take(&mut self.reads);
+        reads.update(vrs, &self.slots);
+        if reads.any_output {
+            self.outputs(&signals.inputs, signals.time);
+        }
+        let mut outcome = Ok(());
+        for ((&vr, &k), o) in vrs.iter().zip(&reads.places).zip(out.iter_mut()) {
+            if k != Reads::ELSEWHERE {
+                *o = self.flat[usize::from(k)];
+                continue;
+            }
+            let v = &variables[vr as usize];
+            if v.causality != Causality::Input {
+                match self.value(v.binding, &v.name, &signals.inputs, signals.time) {
+                    Ok(value) => *o = value,
+                    Err(e) => {
+                        outcome = Err(e);
+                        break;
+                    }
+                }
+            }
+        }
+        self.reads = reads;
+        outcome
     }
 
     /// Parameters are checked together: each may be in range while the set
