@@ -174,6 +174,41 @@ pub fn write_archive(entries: &[(String, &[u8])], out: &Path) -> Result<(), Stri
     fs::rename(&tmp, out).map_err(|e| format!("cannot move {} to {}: {e}", tmp.display(), out.display()))
 }
 
+/// A packager's command line (both editions' packagers read it): the
+/// library built here, the `--binaries` to merge (offered when `merging`)
+/// and the FMU to write; or the exit after `--xml` (the model description
+/// printed), `--help` or a mistake (the usage printed).
+pub fn packaging_args(merging: bool, xml: impl Fn() -> String, usage: impl Fn() -> ExitCode) -> Result<(PathBuf, Vec<PathBuf>, PathBuf), ExitCode> {
+    let (mut binary, mut merged, mut out) = (None, Vec::new(), None);
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--binary" => binary = args.next().map(PathBuf::from),
+            "--binaries" if merging => match args.next() {
+                Some(dir) => merged.push(PathBuf::from(dir)),
+                None => return Err(usage()),
+            },
+            "--out" => out = args.next().map(PathBuf::from),
+            "--xml" => {
+                print!("{}", xml());
+                return Err(ExitCode::SUCCESS);
+            }
+            "-h" | "--help" => {
+                usage();
+                return Err(ExitCode::SUCCESS);
+            }
+            other => {
+                eprintln!("package: unknown argument '{other}'");
+                return Err(usage());
+            }
+        }
+    }
+    match (binary, out) {
+        (Some(binary), Some(out)) => Ok((binary, merged, out)),
+        _ => Err(usage()),
+    }
+}
+
 /// `package --binary PATH_TO_SO --out PATH.fmu`, or `--xml` to print the model description.
 pub fn main<M: Model>() -> ExitCode {
     main_with(M::describe().model_identifier, xml_of::<M>, documentation_of::<M>)
@@ -188,33 +223,10 @@ pub fn main_with(id: &str, xml: fn() -> String, html: fn() -> String) -> ExitCod
         eprintln!("  --binaries  libraries built elsewhere: a folder of <platform>/{id}.<so|dll|dylib> (an FMU's binaries/), or an .fmu");
         ExitCode::from(2)
     };
-    let mut binary = None;
-    let mut merged = Vec::new();
-    let mut out = None;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--binary" => binary = args.next().map(PathBuf::from),
-            "--binaries" => match args.next() {
-                Some(dir) => merged.push(PathBuf::from(dir)),
-                None => return usage(),
-            },
-            "--out" => out = args.next().map(PathBuf::from),
-            "--xml" => {
-                print!("{}", xml());
-                return ExitCode::SUCCESS;
-            }
-            "-h" | "--help" => {
-                usage();
-                return ExitCode::SUCCESS;
-            }
-            other => {
-                eprintln!("package: unknown argument '{other}'");
-                return usage();
-            }
-        }
-    }
-    let (Some(binary), Some(out)) = (binary, out) else { return usage() };
+    let (binary, merged, out) = match packaging_args(true, xml, usage) {
+        Ok(args) => args,
+        Err(exit) => return exit,
+    };
     let mut binaries = Binaries::default();
     let packaged = binaries
         .add_library(&binary)

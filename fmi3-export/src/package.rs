@@ -4,11 +4,11 @@
 //! edition ([`fmi2_export::package::write_archive`]).
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use fmi2_export::documentation::index_html_for;
-use fmi2_export::package::write_archive;
+use fmi2_export::package::{packaging_args, write_archive};
 use fmi2_export::xml::Capabilities;
 use fmi2_export::{Model, Table};
 
@@ -54,27 +54,10 @@ pub fn main<M: Model>() -> ExitCode {
         eprintln!("  --binary  the FMI 3.0 library built here (.so, .dll or .dylib): binaries/<arch>-<sys>/");
         ExitCode::from(2)
     };
-    let (mut binary, mut out) = (None, None);
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--binary" => binary = args.next().map(PathBuf::from),
-            "--out" => out = args.next().map(PathBuf::from),
-            "--xml" => {
-                print!("{}", xml_of::<M>());
-                return ExitCode::SUCCESS;
-            }
-            "-h" | "--help" => {
-                usage();
-                return ExitCode::SUCCESS;
-            }
-            other => {
-                eprintln!("package: unknown argument '{other}'");
-                return usage();
-            }
-        }
-    }
-    let (Some(binary), Some(out)) = (binary, out) else { return usage() };
+    let (binary, _, out) = match packaging_args(false, xml_of::<M>, usage) {
+        Ok(args) => args,
+        Err(exit) => return exit,
+    };
     match package::<M>(&binary, &out) {
         Ok(folder) => {
             println!("wrote {} ({folder})", out.display());

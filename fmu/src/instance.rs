@@ -105,6 +105,21 @@ impl VehicleInstance {
         self.first_non_finite(&signals.inputs, signals.time)
     }
 
+    /// Moves the simulator to `state` (`Err` if the simulator refuses it),
+    /// unless that makes an input or output non-finite: then the state before
+    /// stays and the signal is named.
+    fn move_to(&mut self, state: SimulatorState, signals: &Signals) -> Result<Option<(String, f64)>, String> {
+        let before = self.sim.state().clone();
+        self.sim.restore(state)?;
+        self.invalidate();
+        let non_finite = self.first_non_finite_signal(signals);
+        if non_finite.is_some() {
+            self.sim.restore(before).expect("the state before the call");
+            self.invalidate();
+        }
+        Ok(non_finite)
+    }
+
     /// [`Self::first_non_finite_signal`] for the inputs `inputs` at `time`.
     fn first_non_finite(&mut self, inputs: &[f64], time: f64) -> Option<(String, f64)> {
         // The usual answer without computing the outputs: state and inputs
@@ -519,12 +534,7 @@ impl Model for VehicleInstance {
         let full: [f64; N_SLOTS] = x.try_into().map_err(|_| format!("{} states given, {N_SLOTS} expected", x.len()))?;
         let (x, integral) = SlotMap::new(self.sim.vehicle()).scatter(&full);
         let state = SimulatorState { x, time: signals.time - signals.start_time, ay_squared_integral: integral.max(0.0) };
-        let before = self.sim.state().clone();
-        self.sim.restore(state)?;
-        self.invalidate();
-        if let Some((name, value)) = self.first_non_finite_signal(signals) {
-            self.sim.restore(before).expect("the state before the call");
-            self.invalidate();
+        if let Some((name, value)) = self.move_to(state, signals)? {
             return Err(format!("these states would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)"));
         }
         Ok(())
@@ -538,19 +548,15 @@ impl Model for VehicleInstance {
     /// The running RMS divides by the time since the start: a time too far
     /// from it for a double, or so close that the RMS overflows, is refused.
     fn set_time(&mut self, signals: &Signals) -> Result<(), CallError> {
-        let before = self.sim.state().clone();
-        let mut state = before.clone();
+        let mut state = self.sim.state().clone();
         state.time = signals.time - signals.start_time;
         let (t, start) = (signals.time, signals.start_time);
         let beyond = |what: String| format!("time = {t:e} {what}: beyond what the model can represent (the time is unchanged)");
-        self.sim.restore(state).map_err(|_| beyond(format!("is {:e} s from startTime = {start:e}", t - start)))?;
-        self.invalidate();
-        if let Some((name, value)) = self.first_non_finite_signal(signals) {
-            self.sim.restore(before).expect("the state before the call");
-            self.invalidate();
-            return Err(beyond(format!("would make {name} = {value}")));
+        match self.move_to(state, signals) {
+            Ok(None) => Ok(()),
+            Ok(Some((name, value))) => Err(beyond(format!("would make {name} = {value}"))),
+            Err(_) => Err(beyond(format!("is {:e} s from startTime = {start:e}", t - start))),
         }
-        Ok(())
     }
 
     fn derivative_dependencies(_variables: &[Variable<Binding>]) -> Vec<(u32, Vec<u32>)> {
