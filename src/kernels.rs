@@ -12,16 +12,62 @@
 //!   zero: such rows of the update are recomputed in full, and the quadratic
 //!   form (`Σ z_i (W z)_i` from +0) never sees the sign of a zero `(W z)_i`;
 //! - with a non-finite matrix entry nothing is skipped (`∞ · 0` is NaN).
+//!
+//! Both loops are compiled twice, for x86-64's baseline SSE2 (two rows per
+//! instruction) and for AVX (four), and the processor's best is picked at
+//! run time ([`multiversion`]). The two give the same bits: each row's sum is
+//! the same sequence of IEEE multiplications and additions (Rust never fuses
+//! them into FMAs), only more rows go through one instruction.
+
+use multiversion::multiversion;
 
 /// Rows of the update kernel: the largest model's states.
 pub const ROWS: usize = 18;
-/// Rows of the quadratic form handled together (four SSE2 registers).
-const BLOCK: usize = 8;
+/// The widest `z`: the largest model's states, `u` and `u̇`.
+pub const MAX_WIDTH: usize = ROWS + 12;
+/// Rows of the quadratic form handled together: four AVX registers (eight
+/// SSE2), so that the 30 rows of the largest model take two passes over `z`.
+const BLOCK: usize = 16;
+/// Columns stored per matrix, a power of two ≥ [`MAX_WIDTH`]: a column index
+/// masked with `SLOTS − 1` needs no bounds check, which would leave the
+/// kernels' loops early and so spill their accumulators.
+const SLOTS: usize = 32;
+
+/// The non-zero entries of `z` in column order: the terms both kernels add.
+/// Found once per step, so that the kernels' loops have no branch in them
+/// (a test per column made the compiler shuffle its accumulators through
+/// memory at every column).
+#[derive(Debug, Clone)]
+pub struct Support {
+    columns: [u8; SLOTS],
+    values: [f64; SLOTS],
+    len: usize,
+}
+
+impl Support {
+    pub fn new(z: &[f64]) -> Support {
+        assert!(z.len() <= MAX_WIDTH, "at most {MAX_WIDTH} entries");
+        let (mut columns, mut values, mut len) = ([0; SLOTS], [0.0; SLOTS], 0);
+        for (j, &v) in z.iter().enumerate() {
+            // Written always, kept when non-zero: no branch (`len ≤ j < SLOTS`, the mask only spares a bounds check).
+            columns[len % SLOTS] = j as u8;
+            values[len % SLOTS] = v;
+            len += (v != 0.0) as usize;
+        }
+        Support { columns, values, len }
+    }
+
+    /// `(j, z_j)` of the non-zero entries, from the `start`-th on.
+    fn terms(&self, start: usize) -> (&[u8], &[f64]) {
+        (&self.columns[start..self.len], &self.values[start..self.len])
+    }
+}
 
 /// `[Φ | Γ0 | Γ1]` of `n ≤ ROWS` states, by columns (padded with zeros) and by rows.
 #[derive(Debug, Clone)]
 pub struct Update {
-    columns: Vec<[f64; ROWS]>,
+    /// Column `j` at `j`, zero past `width`.
+    columns: Box<[[f64; ROWS]; SLOTS]>,
     /// Row-major, `n × width`: the full sums of rows that come out zero.
     rows: Vec<f64>,
     width: usize,
@@ -30,47 +76,50 @@ pub struct Update {
 
 impl Update {
     pub fn new(rows: Vec<f64>, n: usize, width: usize) -> Update {
-        assert!(n <= ROWS && rows.len() == n * width, "an n × width matrix, n ≤ {ROWS}");
-        let columns = (0..width).map(|j| std::array::from_fn(|i| if i < n { rows[i * width + j] } else { 0.0 })).collect();
+        assert!(n <= ROWS && width <= MAX_WIDTH && rows.len() == n * width, "an n × width matrix, n ≤ {ROWS}, width ≤ {MAX_WIDTH}");
+        let columns = Box::new(std::array::from_fn(|j| std::array::from_fn(|i| if i < n && j < width { rows[i * width + j] } else { 0.0 })));
         let skip_zeros = rows.iter().all(|v| v.is_finite());
         Update { columns, rows, width, skip_zeros }
     }
 
-    /// `next = M z` over the first `z.len()` columns.
-    pub fn apply(&self, z: &[f64], next: &mut [f64]) {
-        let mut acc = [-0.0; ROWS];
-        for (&zj, column) in z.iter().zip(&self.columns) {
-            if zj == 0.0 && self.skip_zeros {
-                continue;
-            }
-            for (a, c) in acc.iter_mut().zip(column) {
-                *a += c * zj;
-            }
-        }
+    /// `next = M z` over the first `z.len()` columns; `support` is `z`'s.
+    pub fn apply(&self, z: &[f64], support: &Support, next: &mut [f64]) {
         let m = z.len();
-        for (i, (out, &a)) in next.iter_mut().zip(&acc).enumerate() {
-            *out = if a == 0.0 && self.skip_zeros { dot(&self.rows[i * self.width..i * self.width + m], z) } else { a };
+        let row = |i: usize| &self.rows[i * self.width..i * self.width + m];
+        if !self.skip_zeros {
+            next.iter_mut().enumerate().for_each(|(i, out)| *out = dot(row(i), z));
+            return;
+        }
+        let (columns, values) = support.terms(0);
+        let acc = update_sums(&self.columns, columns, values);
+        next.copy_from_slice(&acc[..next.len()]);
+        // Rows that come out ±0 (rare: checked for all at once) take the full sum for its sign.
+        if next.iter().fold(false, |zero, &a| zero | (a == 0.0)) {
+            for (i, out) in next.iter_mut().enumerate().filter(|(_, a)| **a == 0.0) {
+                *out = dot(row(i), z);
+            }
         }
     }
 }
 
 /// `W` of the quadratic form, from its packed upper triangle (row `i`:
-/// `W_ii, 2 W_i,i+1, …`), by blocks of [`BLOCK`] rows: block `b` holds, for
-/// each column `j ≥ 8b`, the coefficients of rows `8b … 8b + 7` (zero left of
-/// the diagonal and past the last row).
+/// `W_ii, 2 W_i,i+1, …`), by blocks of [`BLOCK`] rows: block `b` holds, at
+/// each column `j`, the coefficients of rows `16b … 16b + 15` (zero left of
+/// the diagonal and past the last row and column).
 #[derive(Debug, Clone)]
 pub struct Gram {
-    blocks: Vec<Vec<[f64; BLOCK]>>,
+    blocks: Vec<[[f64; BLOCK]; SLOTS]>,
     skip_zeros: bool,
 }
 
 impl Gram {
     /// `coefficient(i, j)` for `i ≤ j < m`.
     pub fn new(m: usize, coefficient: impl Fn(usize, usize) -> f64) -> Gram {
-        let blocks: Vec<Vec<[f64; BLOCK]>> = (0..m.div_ceil(BLOCK))
+        assert!(m <= MAX_WIDTH, "at most {MAX_WIDTH} rows");
+        let blocks: Vec<[[f64; BLOCK]; SLOTS]> = (0..m.div_ceil(BLOCK))
             .map(|b| {
                 let r0 = b * BLOCK;
-                (r0..m).map(|j| std::array::from_fn(|k| if r0 + k <= j { coefficient(r0 + k, j) } else { 0.0 })).collect()
+                std::array::from_fn(|j| std::array::from_fn(|k| if r0 + k <= j && j < m { coefficient(r0 + k, j) } else { 0.0 }))
             })
             .collect();
         let skip_zeros = blocks.iter().flatten().flatten().all(|v| v.is_finite());
@@ -78,30 +127,87 @@ impl Gram {
     }
 
     /// `zᵀ W z` over the first `z.len()` rows and columns: the same sum as
-    /// `Σ_i z_i (Σ_{j ≥ i} coefficient(i, j) z_j)`, in that order.
-    pub fn form(&self, z: &[f64]) -> f64 {
-        let m = z.len();
-        let mut integral = 0.0;
-        for (b, block) in self.blocks.iter().enumerate() {
-            let r0 = b * BLOCK;
-            if r0 >= m {
-                break;
-            }
-            let mut acc = [-0.0; BLOCK];
-            for (&zj, column) in z[r0..].iter().zip(block) {
-                if zj == 0.0 && self.skip_zeros {
-                    continue;
-                }
-                for (a, c) in acc.iter_mut().zip(column) {
-                    *a += c * zj;
-                }
-            }
-            for (&zi, &a) in z[r0..].iter().zip(&acc) {
-                integral += zi * a;
+    /// `Σ_i z_i (Σ_{j ≥ i} coefficient(i, j) z_j)`, in that order; `support` is `z`'s.
+    pub fn form(&self, z: &[f64], support: &Support) -> f64 {
+        if self.skip_zeros {
+            sparse_form(&self.blocks, z, support)
+        } else {
+            dense_form(&self.blocks, z)
+        }
+    }
+}
+
+/// `Σ_j column_j z_j` for every row at once over the terms `(j, z_j)`, from −0.
+#[inline(always)]
+fn column_sums<const R: usize>(columns: &[[f64; R]; SLOTS], indices: &[u8], values: &[f64]) -> [f64; R] {
+    let mut acc = [-0.0; R];
+    for (&j, &zj) in indices.iter().zip(values) {
+        for (a, c) in acc.iter_mut().zip(&columns[j as usize % SLOTS]) {
+            *a += c * zj;
+        }
+    }
+    acc
+}
+
+/// [`column_sums`] of the update, on the processor's widest vectors.
+#[multiversion(targets("x86_64+avx"))]
+fn update_sums(columns: &[[f64; ROWS]; SLOTS], indices: &[u8], values: &[f64]) -> [f64; ROWS] {
+    column_sums(columns, indices, values)
+}
+
+/// [`Gram::form`] over the non-zero terms of `z`, block by block.
+#[inline(always)]
+fn form_terms(blocks: &[[[f64; BLOCK]; SLOTS]], z: &[f64], support: &Support) -> f64 {
+    let m = z.len();
+    let mut integral = 0.0;
+    // The first term with a column at or right of the block's first row.
+    let mut start = 0;
+    for (b, block) in blocks.iter().enumerate() {
+        let r0 = b * BLOCK;
+        if r0 >= m {
+            break;
+        }
+        while start < support.len && (support.columns[start] as usize) < r0 {
+            start += 1;
+        }
+        let (columns, values) = support.terms(start);
+        let acc = column_sums(block, columns, values);
+        for (&zi, &a) in z[r0..].iter().zip(&acc) {
+            integral += zi * a;
+        }
+    }
+    integral
+}
+
+/// [`form_terms`] on the processor's widest vectors.
+#[multiversion(targets("x86_64+avx"))]
+fn sparse_form(blocks: &[[[f64; BLOCK]; SLOTS]], z: &[f64], support: &Support) -> f64 {
+    form_terms(blocks, z, support)
+}
+
+/// [`Gram::form`] with every term (a matrix with a non-finite entry).
+fn dense_form(blocks: &[[[f64; BLOCK]; SLOTS]], z: &[f64]) -> f64 {
+    let mut integral = 0.0;
+    for (b, block) in blocks.iter().enumerate().take_while(|(b, _)| b * BLOCK < z.len()) {
+        let r0 = b * BLOCK;
+        let mut acc = [-0.0; BLOCK];
+        for (&zj, column) in z[r0..].iter().zip(&block[r0..]) {
+            for (a, c) in acc.iter_mut().zip(column) {
+                *a += c * zj;
             }
         }
-        integral
+        for (&zi, &a) in z[r0..].iter().zip(&acc) {
+            integral += zi * a;
+        }
     }
+    integral
+}
+
+/// Whether every entry is finite; without an early exit, so that the
+/// comparisons vectorise.
+#[inline]
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 #[inline]
@@ -154,11 +260,11 @@ mod tests {
                     // Whole zero stretches too (a state at rest, straight track), so rows come out ±0.
                     let z: Vec<f64> = (0..m).map(|j| if seed % 3 == 0 && j < n { -0.0 } else { value(j * 31 + seed) }).collect();
                     let mut next = vec![0.0; n];
-                    u.apply(&z, &mut next);
+                    u.apply(&z, &Support::new(&z), &mut next);
                     assert_eq!(bits(&next), bits(&naive_update(&rows, width, &z, n)), "n = {n}, m = {m}, seed {seed}");
                     // All zero, of mixed signs: every row is a signed zero, recomputed in full.
                     let zeros: Vec<f64> = (0..m).map(|j| if (j * 7 + seed) % 3 == 0 { 0.0 } else { -0.0 }).collect();
-                    u.apply(&zeros, &mut next);
+                    u.apply(&zeros, &Support::new(&zeros), &mut next);
                     assert_eq!(bits(&next), bits(&naive_update(&rows, width, &zeros, n)), "zeros, n = {n}, m = {m}, seed {seed}");
                 }
             }
@@ -173,7 +279,7 @@ mod tests {
             for seed in 0..40 {
                 for m in [m_full - 6, m_full] {
                     let z: Vec<f64> = (0..m).map(|j| value(j * 13 + seed)).collect();
-                    let form = g.form(&z);
+                    let form = g.form(&z, &Support::new(&z));
                     assert_eq!(form.to_bits(), naive_form(m_full, &c, &z).to_bits(), "m = {m}, seed {seed}");
                 }
             }
@@ -181,14 +287,50 @@ mod tests {
     }
 
     #[test]
+    fn the_avx_path_gives_the_bits_of_the_sse2_path() {
+        // `column_sums` and `form_terms` called here are compiled for the
+        // baseline (SSE2); `update_sums` and `sparse_form` run the processor's
+        // widest version (AVX on the machines this project runs on).
+        #[cfg(target_arch = "x86_64")]
+        eprintln!("AVX available: {}", std::arch::is_x86_feature_detected!("avx"));
+        for n in [12, 15, 18] {
+            let width = n + 12;
+            let rows: Vec<f64> = (0..n * width).map(|k| value(k + 1)).collect();
+            let u = Update::new(rows, n, width);
+            let g = Gram::new(width, |i, j| value(i * 29 + j * 17 + 4));
+            for seed in 0..40 {
+                let z: Vec<f64> = (0..width).map(|j| value(j * 23 + seed)).collect();
+                let s = Support::new(&z);
+                let (columns, values) = s.terms(0);
+                assert_eq!(bits(&update_sums(&u.columns, columns, values)), bits(&column_sums(&u.columns, columns, values)), "n = {n}, seed {seed}");
+                assert_eq!(sparse_form(&g.blocks, &z, &s).to_bits(), form_terms(&g.blocks, &z, &s).to_bits(), "n = {n}, seed {seed}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_support_lists_the_non_zero_entries_in_order() {
+        let z = [0.0, 1.5, -0.0, f64::NAN, 0.0, -2.0];
+        let s = Support::new(&z);
+        let (columns, values) = s.terms(0);
+        assert_eq!(columns, [1, 3, 5]);
+        assert_eq!((values[0], values[1].is_nan(), values[2]), (1.5, true, -2.0));
+        let full = [1.0; MAX_WIDTH];
+        assert_eq!(Support::new(&full).terms(0).0.len(), MAX_WIDTH);
+        assert_eq!(Support::new(&[0.0; MAX_WIDTH]).terms(0).0.len(), 0);
+    }
+
+    #[test]
     fn nothing_is_skipped_with_a_non_finite_entry() {
         let rows = vec![f64::INFINITY, 1.0, 2.0, 3.0];
         let u = Update::new(rows, 2, 2);
         let mut next = [0.0; 2];
-        u.apply(&[0.0, 1.0], &mut next);
+        let z = [0.0, 1.0];
+        u.apply(&z, &Support::new(&z), &mut next);
         assert!(next[0].is_nan(), "∞ · 0 is NaN, as in the full sum");
         assert_eq!(next[1], 3.0);
         let g = Gram::new(2, |i, j| if (i, j) == (0, 1) { f64::INFINITY } else { 1.0 });
-        assert!(g.form(&[1.0, 0.0]).is_nan());
+        let z = [1.0, 0.0];
+        assert!(g.form(&z, &Support::new(&z)).is_nan());
     }
 }

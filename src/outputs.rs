@@ -248,7 +248,8 @@ impl Vehicle {
         // By columns, zero entries skipped (as in crate::kernels): the same
         // bits as the two sums per row below, which a row that comes out zero takes.
         let (cx, cu) = self.acceleration_columns().split_at(x.len());
-        let (sx, su) = (column_sums(cx, x), column_sums(cu, &track));
+        // The states are rarely zero: summed without the test per column (the same bits).
+        let (sx, su) = (dense_column_sums(cx, x), column_sums(cu, &track));
         let mut qdd = [0.0; NQ];
         for (r, out) in qdd.iter_mut().enumerate() {
             *out = sx[r] + su[r];
@@ -267,6 +268,17 @@ impl Vehicle {
         }
         qdd
     }
+}
+
+/// `Σ_j column_j z_j` for every row at once, from −0: each row's sum in column order.
+fn dense_column_sums(columns: &[[f64; NQ]], z: &[f64]) -> [f64; NQ] {
+    let mut acc = [-0.0; NQ];
+    for (&zj, column) in z.iter().zip(columns) {
+        for (a, c) in acc.iter_mut().zip(column) {
+            *a += c * zj;
+        }
+    }
+    acc
 }
 
 /// `Σ_j column_j z_j` for every row at once, from −0, skipping `z_j = 0`

@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-use crate::inputs::{Inputs, INPUT_NAMES, N_INPUTS};
+use crate::inputs::{Inputs, INPUT_NAMES};
+use crate::kernels::all_finite;
 use crate::outputs::Outputs;
 use crate::params::Parameters;
 use crate::stepping::{DiscretisationCache, StepTooLong};
@@ -104,31 +105,34 @@ impl Simulator {
         if !(h > 0.0 && h.is_finite()) {
             return Err(StepError::StepSize(h));
         }
-        check_finite(&u.to_vector(), false)?;
+        check_finite(u, false)?;
         if let Some(s) = slope {
-            check_finite(&s.to_vector(), true)?;
+            check_finite(s, true)?;
         }
         let ua = u.as_array();
         let sa = slope.map(|s| s.as_array());
-        let mut before = [0.0; crate::stepping::MAX_AUGMENTED];
-        before[..self.state.x.len()].copy_from_slice(&self.state.x);
+        let running = self.state.ay_squared_integral;
         // Without ports the step is exactly the paper's vehicle's, bit for bit.
-        let integral = if u.ports.is_zero() && slope.is_none_or(|s| s.ports.is_zero()) {
+        let total = if u.ports.is_zero() && slope.is_none_or(|s| s.ports.is_zero()) {
             let d = self.cache.get(&self.vehicle, h).map_err(StepError::TooLong)?;
-            d.advance(&mut self.state.x, &ua, sa.as_ref())
+            // Refused with the state untouched when the new total would not be finite.
+            d.advance_adding(&mut self.state.x, &ua, sa.as_ref(), running)
         } else {
             let (d, ports) = self.cache.get_with_ports(&self.vehicle, h).map_err(StepError::TooLong)?;
             let pa = u.ports.as_array();
             let ps = slope.map(|s| s.ports.as_array());
-            d.advance_with_ports(ports, &mut self.state.x, &ua, sa.as_ref(), &pa, ps.as_ref())
+            let mut before = [0.0; crate::stepping::MAX_AUGMENTED];
+            let n = self.state.x.len();
+            before[..n].copy_from_slice(&self.state.x);
+            d.advance_with_ports(ports, &mut self.state.x, &ua, sa.as_ref(), &pa, ps.as_ref()).and_then(|integral| {
+                let total = running + integral;
+                if !total.is_finite() {
+                    self.state.x.copy_from_slice(&before[..n]);
+                }
+                total.is_finite().then_some(total)
+            })
         }
         .ok_or(StepError::Overflow(h))?;
-        let total = self.state.ay_squared_integral + integral;
-        if !total.is_finite() {
-            let n = self.state.x.len();
-            self.state.x.copy_from_slice(&before[..n]);
-            return Err(StepError::Overflow(h));
-        }
         self.state.ay_squared_integral = total;
         self.state.time += h;
         Ok(())
@@ -148,9 +152,13 @@ impl Simulator {
     }
 }
 
-fn check_finite(u: &[f64; N_INPUTS], slope: bool) -> Result<(), StepError> {
-    match u.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(StepError::Input { index, value: u[index], slope }),
-        None => Ok(()),
+/// The first non-finite input, by its index into [`INPUT_NAMES`].
+fn check_finite(u: &Inputs, slope: bool) -> Result<(), StepError> {
+    // The common case without building the full vector.
+    if all_finite(&u.as_array()) && all_finite(&u.ports.as_array()) {
+        return Ok(());
     }
+    let v = u.to_vector();
+    let index = v.iter().position(|v| !v.is_finite()).expect("a non-finite input");
+    Err(StepError::Input { index, value: v[index], slope })
 }

@@ -25,11 +25,11 @@ use std::fmt;
 
 use nalgebra::DMatrix;
 
-use crate::kernels::{dot, Gram, Update};
+use crate::kernels::{all_finite, dot, Gram, Support, Update, MAX_WIDTH};
 use crate::vehicle::{coord, Vehicle, NP, NQ, NU};
 
 /// Augmented-state size for the largest model (18 states + u + u̇).
-pub const MAX_AUGMENTED: usize = 18 + 2 * NU;
+pub const MAX_AUGMENTED: usize = MAX_WIDTH;
 /// The same with the ports (18 states + u + p + u̇ + ṗ).
 const MAX_AUGMENTED_PORTS: usize = 18 + 2 * (NU + NP);
 
@@ -129,6 +129,14 @@ impl Discretisation {
     /// If the new state or the integral would not be finite (an unstable
     /// vehicle over a very long step), `x` is left as it was and `None` returned.
     pub fn advance(&self, x: &mut [f64], u: &[f64; NU], slope: Option<&[f64; NU]>) -> Option<f64> {
+        self.advance_adding(x, u, slope, 0.0)
+    }
+
+    /// [`Discretisation::advance`] adding the step's integral to `running`
+    /// (the integral so far): returns the sum, and refuses the step (`x`
+    /// untouched) when that sum would not be finite either, so that the
+    /// caller needs no copy of `x` to undo it.
+    pub fn advance_adding(&self, x: &mut [f64], u: &[f64; NU], slope: Option<&[f64; NU]>, running: f64) -> Option<f64> {
         let n = self.n;
         let full = n + 2 * NU;
         let m = if slope.is_some() { full } else { n + NU };
@@ -139,15 +147,17 @@ impl Discretisation {
             z[n + NU..full].copy_from_slice(du);
         }
         let z = &z[..m];
+        let support = Support::new(z);
 
-        let integral = gram_integral(&self.gram, z);
+        let integral = gram_integral(&self.gram, z, &support);
         let mut next = [0.0; MAX_AUGMENTED];
-        propagate(&self.update, z, &mut next[..n]);
-        if !(integral.is_finite() && next[..n].iter().all(|v| v.is_finite())) {
+        propagate(&self.update, z, &support, &mut next[..n]);
+        let total = running + integral.max(0.0);
+        if !(integral.is_finite() && total.is_finite() && all_finite(&next[..n])) {
             return None;
         }
         x.copy_from_slice(&next[..n]);
-        Some(integral.max(0.0))
+        Some(total)
     }
 
     /// [`Discretisation::advance`] with the port inputs `p` (held, or linear
@@ -198,7 +208,7 @@ impl Discretisation {
             *xi = x[i] + dot(&ports.update[i * 2 * NP..(i + 1) * 2 * NP], &zp);
         }
         let integral = track + cross;
-        if !(integral.is_finite() && next[..n].iter().all(|v| v.is_finite())) {
+        if !(integral.is_finite() && all_finite(&next[..n])) {
             x.copy_from_slice(before);
             return None;
         }
@@ -265,14 +275,14 @@ fn exponential_and_gram(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> Result<(D
 
 /// `zᵀ W z` (kept apart so that profiles show it).
 #[inline(never)]
-fn gram_integral(gram: &Gram, z: &[f64]) -> f64 {
-    gram.form(z)
+fn gram_integral(gram: &Gram, z: &[f64], support: &Support) -> f64 {
+    gram.form(z, support)
 }
 
 /// `next = [Φ | Γ0 | Γ1] z` (kept apart so that profiles show it).
 #[inline(never)]
-fn propagate(update: &Update, z: &[f64], next: &mut [f64]) {
-    update.apply(z, next)
+fn propagate(update: &Update, z: &[f64], support: &Support, next: &mut [f64]) {
+    update.apply(z, support, next)
 }
 
 
