@@ -33,33 +33,49 @@ const BLOCK: usize = 16;
 /// kernels' loops early and so spill their accumulators.
 const SLOTS: usize = 32;
 
-/// The non-zero entries of `z` in column order: the terms both kernels add.
-/// Found once per step, so that the kernels' loops have no branch in them
-/// (a test per column made the compiler shuffle its accumulators through
-/// memory at every column).
+/// The non-zero entries of `z`, as bits, with `z` padded to [`SLOTS`]:
+/// the terms both kernels add. Found once per step, so that the kernels'
+/// loops have no test per column (one made the compiler move its
+/// accumulators through memory at every column).
 #[derive(Debug, Clone)]
 pub struct Support {
-    columns: [u8; SLOTS],
-    values: [f64; SLOTS],
-    len: usize,
+    z: [f64; SLOTS],
+    /// Bit `j` set when `z_j ≠ 0` (NaN included).
+    mask: u32,
 }
 
 impl Support {
     pub fn new(z: &[f64]) -> Support {
         assert!(z.len() <= MAX_WIDTH, "at most {MAX_WIDTH} entries");
-        let (mut columns, mut values, mut len) = ([0; SLOTS], [0.0; SLOTS], 0);
-        for (j, &v) in z.iter().enumerate() {
-            // Written always, kept when non-zero: no branch (`len ≤ j < SLOTS`, the mask only spares a bounds check).
-            columns[len % SLOTS] = j as u8;
-            values[len % SLOTS] = v;
-            len += (v != 0.0) as usize;
-        }
-        Support { columns, values, len }
+        let mut padded = [0.0; SLOTS];
+        padded[..z.len()].copy_from_slice(z);
+        let mask = padded.iter().enumerate().fold(0, |mask, (j, &v)| mask | (u32::from(v != 0.0) << j));
+        Support { z: padded, mask }
     }
 
-    /// `(j, z_j)` of the non-zero entries, from the `start`-th on.
-    fn terms(&self, start: usize) -> (&[u8], &[f64]) {
-        (&self.columns[start..self.len], &self.values[start..self.len])
+    /// The non-zero terms `(j, z_j)` with `j ≥ first`, in column order.
+    fn terms(&self, first: usize) -> Terms<'_> {
+        Terms { z: &self.z, mask: self.mask & u32::MAX.checked_shl(first as u32).unwrap_or(0) }
+    }
+}
+
+/// [`Support::terms`].
+struct Terms<'a> {
+    z: &'a [f64; SLOTS],
+    mask: u32,
+}
+
+impl Iterator for Terms<'_> {
+    type Item = (usize, f64);
+    #[inline(always)]
+    fn next(&mut self) -> Option<(usize, f64)> {
+        if self.mask == 0 {
+            return None;
+        }
+        let j = self.mask.trailing_zeros() as usize;
+        self.mask &= self.mask - 1;
+        // `j < 32 = SLOTS`: the mask only spares a bounds check.
+        Some((j, self.z[j % SLOTS]))
     }
 }
 
@@ -90,8 +106,7 @@ impl Update {
             next.iter_mut().enumerate().for_each(|(i, out)| *out = dot(row(i), z));
             return;
         }
-        let (columns, values) = support.terms(0);
-        let acc = update_sums(&self.columns, columns, values);
+        let acc = update_sums(&self.columns, support);
         next.copy_from_slice(&acc[..next.len()]);
         // Rows that come out ±0 (rare: checked for all at once) take the full sum for its sign.
         if next.iter().fold(false, |zero, &a| zero | (a == 0.0)) {
@@ -139,9 +154,9 @@ impl Gram {
 
 /// `Σ_j column_j z_j` for every row at once over the terms `(j, z_j)`, from −0.
 #[inline(always)]
-fn column_sums<const R: usize>(columns: &[[f64; R]; SLOTS], indices: &[u8], values: &[f64]) -> [f64; R] {
+fn column_sums<const R: usize>(columns: &[[f64; R]; SLOTS], terms: Terms<'_>) -> [f64; R] {
     let mut acc = [-0.0; R];
-    for (&j, &zj) in indices.iter().zip(values) {
+    for (j, zj) in terms {
         for (a, c) in acc.iter_mut().zip(&columns[j as usize % SLOTS]) {
             *a += c * zj;
         }
@@ -151,8 +166,8 @@ fn column_sums<const R: usize>(columns: &[[f64; R]; SLOTS], indices: &[u8], valu
 
 /// [`column_sums`] of the update, on the processor's widest vectors.
 #[multiversion(targets("x86_64+avx"))]
-fn update_sums(columns: &[[f64; ROWS]; SLOTS], indices: &[u8], values: &[f64]) -> [f64; ROWS] {
-    column_sums(columns, indices, values)
+fn update_sums(columns: &[[f64; ROWS]; SLOTS], support: &Support) -> [f64; ROWS] {
+    column_sums(columns, support.terms(0))
 }
 
 /// [`Gram::form`] over the non-zero terms of `z`, block by block.
@@ -160,18 +175,12 @@ fn update_sums(columns: &[[f64; ROWS]; SLOTS], indices: &[u8], values: &[f64]) -
 fn form_terms(blocks: &[[[f64; BLOCK]; SLOTS]], z: &[f64], support: &Support) -> f64 {
     let m = z.len();
     let mut integral = 0.0;
-    // The first term with a column at or right of the block's first row.
-    let mut start = 0;
     for (b, block) in blocks.iter().enumerate() {
         let r0 = b * BLOCK;
         if r0 >= m {
             break;
         }
-        while start < support.len && (support.columns[start] as usize) < r0 {
-            start += 1;
-        }
-        let (columns, values) = support.terms(start);
-        let acc = column_sums(block, columns, values);
+        let acc = column_sums(block, support.terms(r0));
         for (&zi, &a) in z[r0..].iter().zip(&acc) {
             integral += zi * a;
         }
@@ -301,8 +310,7 @@ mod tests {
             for seed in 0..40 {
                 let z: Vec<f64> = (0..width).map(|j| value(j * 23 + seed)).collect();
                 let s = Support::new(&z);
-                let (columns, values) = s.terms(0);
-                assert_eq!(bits(&update_sums(&u.columns, columns, values)), bits(&column_sums(&u.columns, columns, values)), "n = {n}, seed {seed}");
+                assert_eq!(bits(&update_sums(&u.columns, &s)), bits(&column_sums(&u.columns, s.terms(0))), "n = {n}, seed {seed}");
                 assert_eq!(sparse_form(&g.blocks, &z, &s).to_bits(), form_terms(&g.blocks, &z, &s).to_bits(), "n = {n}, seed {seed}");
             }
         }
@@ -312,12 +320,12 @@ mod tests {
     fn the_support_lists_the_non_zero_entries_in_order() {
         let z = [0.0, 1.5, -0.0, f64::NAN, 0.0, -2.0];
         let s = Support::new(&z);
-        let (columns, values) = s.terms(0);
-        assert_eq!(columns, [1, 3, 5]);
-        assert_eq!((values[0], values[1].is_nan(), values[2]), (1.5, true, -2.0));
-        let full = [1.0; MAX_WIDTH];
-        assert_eq!(Support::new(&full).terms(0).0.len(), MAX_WIDTH);
-        assert_eq!(Support::new(&[0.0; MAX_WIDTH]).terms(0).0.len(), 0);
+        let terms: Vec<(usize, u64)> = s.terms(0).map(|(j, v)| (j, v.to_bits())).collect();
+        assert_eq!(terms, [(1, 1.5f64.to_bits()), (3, f64::NAN.to_bits()), (5, (-2.0f64).to_bits())]);
+        assert_eq!(s.terms(4).map(|(j, _)| j).collect::<Vec<_>>(), [5], "from a column on");
+        assert_eq!(Support::new(&[1.0; MAX_WIDTH]).terms(0).map(|(j, _)| j).collect::<Vec<_>>(), (0..MAX_WIDTH).collect::<Vec<_>>());
+        assert_eq!(Support::new(&[1.0; MAX_WIDTH]).terms(MAX_WIDTH).count(), 0);
+        assert_eq!(Support::new(&[0.0; MAX_WIDTH]).terms(0).count(), 0);
     }
 
     #[test]

@@ -90,6 +90,7 @@ impl Strut {
 
     /// Force of one element (static spring + branch + parallel inerter), positive
     /// where the deflection is positive, on the body whose coordinate enters `a` with −1.
+    #[inline]
     pub fn element_force(&self, q: &[f64], qd: &[f64], qdd: &[f64], z: &[f64]) -> f64 {
         self.stiffness * self.deflection(q) + self.branch.force(dot6(&self.a, qd), z) + self.inertance * dot6(&self.a, qdd)
     }

@@ -2,7 +2,7 @@
 
 use crate::inputs::Inputs;
 use crate::params::Param;
-use crate::vehicle::{wheelset_sign, Vehicle, NP, NQ};
+use crate::vehicle::{wheelset_sign, Vehicle, NP, NQ, NU};
 
 /// Kinematics of one body.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -139,51 +139,48 @@ impl Vehicle {
     /// Outputs at state `x` with inputs `u` (accelerations need both).
     pub fn outputs(&self, x: &[f64], u: &Inputs) -> Outputs {
         let p = self.params();
-        let d = self.derived();
         let qdd = self.accelerations(x, u);
         let u = u.as_array();
         let (q, qd) = (&x[..NQ], &x[NQ..2 * NQ]);
-        let motion = |i: usize| BodyMotion {
-            y: q[2 * i],
-            yaw: q[2 * i + 1],
-            vy: qd[2 * i],
-            yaw_rate: qd[2 * i + 1],
-            ay: qdd[2 * i],
-            yaw_acceleration: qdd[2 * i + 1],
-        };
-        let (v, lwy, r0, lambda) = (p.speed(), p.get(Param::Lwy), p.get(Param::R0), p.get(Param::Lambda));
-        let kx_moment = 2.0 * p.get(Param::Kx) * p.get(Param::Lx).powi(2) * p.get(Param::Lwx);
-        let struts = self.struts();
-
-        let wheelset = |i: usize| {
-            let m = motion(i);
-            let (yt, kappa) = (u[3 * i], u[3 * i + 1]);
-            let e = m.y - yt;
-            let vx = lwy * m.yaw_rate / v + lambda * e / r0 - lwy * kappa;
-            let vy = m.vy / v - m.yaw;
-            let vz = d.epsilon * e / (r0 * lwy);
-            let fy = -(d.f22 * vy + d.f23 * vz);
-            let tgamma = d.f11 * vx * vx + vy * (d.f22 * vy + d.f23 * vz);
-            let wheel = |vx: f64| Wheel { creep_x: vx, creep_y: vy, creep_spin: vz, fx: d.f11 * vx, fy, tgamma };
-            let (lat, yaw) = (&struts[i], &struts[2 + i]);
-            let lat_force = lat.element_force(q, qd, &qdd, self.branch_states(i, x));
-            let yaw_force = yaw.element_force(q, qd, &qdd, self.branch_states(2 + i, x));
-            Wheelset {
-                motion: m,
-                left: wheel(vx),
-                right: wheel(-vx),
-                suspension_force: lat.count * lat_force,
-                suspension_moment: yaw.count * p.get(Param::Lx) * yaw_force + wheelset_sign(i) * kx_moment * kappa,
-                deflection: lat.deflection(q),
-                deflection_rate: lat.deflection(qd),
-            }
-        };
-        let wheelsets = [wheelset(0), wheelset(1)];
+        let wheelsets = [self.wheelset_outputs(0, x, &qdd, &u), self.wheelset_outputs(1, x, &qdd, &u)];
         let tgamma = wheelsets.iter().map(|w| w.left.tgamma + w.right.tgamma).sum::<f64>() / 4.0;
-        let carbody = motion(2);
+        let carbody = body_motion(2, q, qd, &qdd);
         let lc = p.get(Param::CarbodyHalfLength);
         let end = |x: f64| PointMotion { y: carbody.y + x * carbody.yaw, vy: carbody.vy + x * carbody.yaw_rate };
         Outputs { wheelsets, carbody, carbody_front: end(lc), carbody_rear: end(-lc), tgamma }
+    }
+
+    /// Wheelset `i`'s outputs at state `x` with accelerations `qdd` and track inputs `u`.
+    // Inlined: called as a function it returned its 22 values through memory.
+    #[inline(always)]
+    fn wheelset_outputs(&self, i: usize, x: &[f64], qdd: &[f64; NQ], u: &[f64; NU]) -> Wheelset {
+        let p = self.params();
+        let d = self.derived();
+        let (q, qd) = (&x[..NQ], &x[NQ..2 * NQ]);
+        let (v, lwy, r0, lambda) = (p.speed(), p.get(Param::Lwy), p.get(Param::R0), p.get(Param::Lambda));
+        let kx_moment = 2.0 * p.get(Param::Kx) * p.get(Param::Lx).powi(2) * p.get(Param::Lwx);
+        let struts = self.struts();
+        let m = body_motion(i, q, qd, qdd);
+        let (yt, kappa) = (u[3 * i], u[3 * i + 1]);
+        let e = m.y - yt;
+        let vx = lwy * m.yaw_rate / v + lambda * e / r0 - lwy * kappa;
+        let vy = m.vy / v - m.yaw;
+        let vz = d.epsilon * e / (r0 * lwy);
+        let fy = -(d.f22 * vy + d.f23 * vz);
+        let tgamma = d.f11 * vx * vx + vy * (d.f22 * vy + d.f23 * vz);
+        let wheel = |vx: f64| Wheel { creep_x: vx, creep_y: vy, creep_spin: vz, fx: d.f11 * vx, fy, tgamma };
+        let (lat, yaw) = (&struts[i], &struts[2 + i]);
+        let lat_force = lat.element_force(q, qd, qdd, self.branch_states(i, x));
+        let yaw_force = yaw.element_force(q, qd, qdd, self.branch_states(2 + i, x));
+        Wheelset {
+            motion: m,
+            left: wheel(vx),
+            right: wheel(-vx),
+            suspension_force: lat.count * lat_force,
+            suspension_moment: yaw.count * p.get(Param::Lx) * yaw_force + wheelset_sign(i) * kx_moment * kappa,
+            deflection: lat.deflection(q),
+            deflection_rate: lat.deflection(qd),
+        }
     }
 
     /// Whether [`Vehicle::outputs`] at `x`, `u` is surely finite, from
@@ -268,6 +265,11 @@ impl Vehicle {
         }
         qdd
     }
+}
+
+/// Body `i`'s kinematics (0, 1: the wheelsets, 2: the carbody).
+fn body_motion(i: usize, q: &[f64], qd: &[f64], qdd: &[f64; NQ]) -> BodyMotion {
+    BodyMotion { y: q[2 * i], yaw: q[2 * i + 1], vy: qd[2 * i], yaw_rate: qd[2 * i + 1], ay: qdd[2 * i], yaw_acceleration: qdd[2 * i + 1] }
 }
 
 /// `Σ_j column_j z_j` for every row at once, from −0: each row's sum in column order.
