@@ -31,12 +31,15 @@ const BLOCK: usize = 16;
 /// Columns stored per matrix, a power of two ≥ [`MAX_WIDTH`]: a column index
 /// masked with `SLOTS − 1` needs no bounds check, which would leave the
 /// kernels' loops early and so spill their accumulators.
-const SLOTS: usize = 32;
+pub const SLOTS: usize = 32;
 
-/// The non-zero entries of `z`, as bits, with `z` padded to [`SLOTS`]:
-/// the terms both kernels add. Found once per step, so that the kernels'
-/// loops have no test per column (one made the compiler move its
-/// accumulators through memory at every column).
+/// The entries of `z` the kernels add, as bits, with `z` padded to
+/// [`SLOTS`]: every non-zero one, and the first `dense` whatever their value
+/// (the states, rarely zero: testing them costs more than their terms). A
+/// zero term added is one the row-by-row sum adds too, so any such superset
+/// gives the same bits. Found once per step, so that the kernels' loops have
+/// no test per column (one made the compiler move its accumulators through
+/// memory at every column).
 #[derive(Debug, Clone)]
 pub struct Support {
     z: [f64; SLOTS],
@@ -45,12 +48,28 @@ pub struct Support {
 }
 
 impl Support {
+    /// Only the non-zero entries of `z`.
+    #[cfg(test)]
     pub fn new(z: &[f64]) -> Support {
         assert!(z.len() <= MAX_WIDTH, "at most {MAX_WIDTH} entries");
-        let mut padded = [0.0; SLOTS];
-        padded[..z.len()].copy_from_slice(z);
-        let mask = padded.iter().enumerate().fold(0, |mask, (j, &v)| mask | (u32::from(v != 0.0) << j));
-        Support { z: padded, mask }
+        Support::build(0, |padded| padded[..z.len()].copy_from_slice(z))
+    }
+
+    /// The support of the `z` that `fill` writes (into zeros, in place: no
+    /// copy of it), with its first `dense ≤ MAX_WIDTH` entries taken as they are.
+    #[inline]
+    pub fn build(dense: usize, fill: impl FnOnce(&mut [f64; SLOTS])) -> Support {
+        assert!(dense <= MAX_WIDTH, "at most {MAX_WIDTH} entries");
+        let mut support = Support { z: [0.0; SLOTS], mask: 0 };
+        fill(&mut support.z);
+        let tested = support.z[dense..MAX_WIDTH].iter().enumerate().fold(0u32, |mask, (j, &v)| mask | (u32::from(v != 0.0) << j));
+        support.mask = ((1 << dense) - 1) | (tested << dense);
+        support
+    }
+
+    /// `z`, padded.
+    pub fn values(&self) -> &[f64; SLOTS] {
+        &self.z
     }
 
     /// The non-zero terms `(j, z_j)` with `j ≥ first`, in column order.
@@ -242,6 +261,11 @@ mod tests {
         v.iter().map(|x| x.to_bits()).collect()
     }
 
+    /// The support [`Discretisation::advance`](crate::stepping::Discretisation::advance) uses: the `n` states untested.
+    fn with_dense_states(z: &[f64], n: usize) -> Support {
+        Support::build(n, |padded| padded[..z.len()].copy_from_slice(z))
+    }
+
     /// Row by row, as the step computed it before the kernels.
     fn naive_update(rows: &[f64], width: usize, z: &[f64], n: usize) -> Vec<f64> {
         (0..n).map(|i| dot(&rows[i * width..i * width + z.len()], z)).collect()
@@ -271,6 +295,9 @@ mod tests {
                     let mut next = vec![0.0; n];
                     u.apply(&z, &Support::new(&z), &mut next);
                     assert_eq!(bits(&next), bits(&naive_update(&rows, width, &z, n)), "n = {n}, m = {m}, seed {seed}");
+                    // As the step calls it: the states taken whatever their value.
+                    u.apply(&z, &with_dense_states(&z, n), &mut next);
+                    assert_eq!(bits(&next), bits(&naive_update(&rows, width, &z, n)), "dense states, n = {n}, m = {m}, seed {seed}");
                     // All zero, of mixed signs: every row is a signed zero, recomputed in full.
                     let zeros: Vec<f64> = (0..m).map(|j| if (j * 7 + seed) % 3 == 0 { 0.0 } else { -0.0 }).collect();
                     u.apply(&zeros, &Support::new(&zeros), &mut next);
@@ -290,6 +317,8 @@ mod tests {
                     let z: Vec<f64> = (0..m).map(|j| value(j * 13 + seed)).collect();
                     let form = g.form(&z, &Support::new(&z));
                     assert_eq!(form.to_bits(), naive_form(m_full, &c, &z).to_bits(), "m = {m}, seed {seed}");
+                    let form = g.form(&z, &with_dense_states(&z, m_full - 12));
+                    assert_eq!(form.to_bits(), naive_form(m_full, &c, &z).to_bits(), "dense states, m = {m}, seed {seed}");
                 }
             }
         }
@@ -326,6 +355,8 @@ mod tests {
         assert_eq!(Support::new(&[1.0; MAX_WIDTH]).terms(0).map(|(j, _)| j).collect::<Vec<_>>(), (0..MAX_WIDTH).collect::<Vec<_>>());
         assert_eq!(Support::new(&[1.0; MAX_WIDTH]).terms(MAX_WIDTH).count(), 0);
         assert_eq!(Support::new(&[0.0; MAX_WIDTH]).terms(0).count(), 0);
+        let dense: Vec<usize> = Support::build(3, |padded| padded[..6].copy_from_slice(&z)).terms(0).map(|(j, _)| j).collect();
+        assert_eq!(dense, [0, 1, 2, 3, 5], "the first three whatever their value");
     }
 
     #[test]

@@ -272,7 +272,9 @@ fn body_motion(i: usize, q: &[f64], qd: &[f64], qdd: &[f64; NQ]) -> BodyMotion {
     BodyMotion { y: q[2 * i], yaw: q[2 * i + 1], vy: qd[2 * i], yaw_rate: qd[2 * i + 1], ay: qdd[2 * i], yaw_acceleration: qdd[2 * i + 1] }
 }
 
-/// `Σ_j column_j z_j` for every row at once, from −0: each row's sum in column order.
+/// `Σ_j column_j z_j` for every row at once, from −0: each row's sum in column
+/// order, on the processor's widest vectors (the same bits on each, as in crate::kernels).
+#[multiversion::multiversion(targets("x86_64+avx"))]
 fn dense_column_sums(columns: &[[f64; NQ]], z: &[f64]) -> [f64; NQ] {
     let mut acc = [-0.0; NQ];
     for (&zj, column) in z.iter().zip(columns) {

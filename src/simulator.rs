@@ -4,7 +4,6 @@
 use std::fmt;
 
 use crate::inputs::{Inputs, INPUT_NAMES};
-use crate::kernels::all_finite;
 use crate::outputs::Outputs;
 use crate::params::Parameters;
 use crate::stepping::{DiscretisationCache, StepTooLong};
@@ -154,8 +153,10 @@ impl Simulator {
 
 /// The first non-finite input, by its index into [`INPUT_NAMES`].
 fn check_finite(u: &Inputs, slope: bool) -> Result<(), StepError> {
-    // The common case without building the full vector.
-    if all_finite(&u.as_array()) && all_finite(&u.ports.as_array()) {
+    // The common case without building the full vector: `v · 0` is ±0 for a
+    // finite `v` and NaN otherwise, so the sum is zero exactly when all are finite.
+    let (track, ports) = (u.as_array(), u.ports.as_array());
+    if track.iter().chain(&ports).fold(0.0, |sum, v| sum + v * 0.0) == 0.0 {
         return Ok(());
     }
     let v = u.to_vector();

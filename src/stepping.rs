@@ -25,7 +25,7 @@ use std::fmt;
 
 use nalgebra::DMatrix;
 
-use crate::kernels::{all_finite, dot, Gram, Support, Update, MAX_WIDTH};
+use crate::kernels::{all_finite, dot, Gram, Support, Update, MAX_WIDTH, ROWS};
 use crate::vehicle::{coord, Vehicle, NP, NQ, NU};
 
 /// Augmented-state size for the largest model (18 states + u + u̇).
@@ -140,17 +140,18 @@ impl Discretisation {
         let n = self.n;
         let full = n + 2 * NU;
         let m = if slope.is_some() { full } else { n + NU };
-        let mut z = [0.0; MAX_AUGMENTED];
-        z[..n].copy_from_slice(x);
-        z[n..n + NU].copy_from_slice(u);
-        if let Some(du) = slope {
-            z[n + NU..full].copy_from_slice(du);
-        }
-        let z = &z[..m];
-        let support = Support::new(z);
+        // z = [x, u, u̇]; the states are taken whatever their value (kernels::Support).
+        let support = Support::build(n, |z| {
+            z[..n].copy_from_slice(x);
+            z[n..n + NU].copy_from_slice(u);
+            if let Some(du) = slope {
+                z[n + NU..full].copy_from_slice(du);
+            }
+        });
+        let z = &support.values()[..m];
 
         let integral = gram_integral(&self.gram, z, &support);
-        let mut next = [0.0; MAX_AUGMENTED];
+        let mut next = [0.0; ROWS];
         propagate(&self.update, z, &support, &mut next[..n]);
         let total = running + integral.max(0.0);
         if !(integral.is_finite() && total.is_finite() && all_finite(&next[..n])) {
