@@ -43,7 +43,7 @@ pub const SLOTS: usize = 32;
 #[derive(Debug, Clone)]
 pub struct Support {
     z: [f64; SLOTS],
-    /// Bit `j` set when `z_j ≠ 0` (NaN included).
+    /// Bit `j` set for a term the kernels add: `j < dense`, or `z_j ≠ 0` (NaN included).
     mask: u32,
 }
 
@@ -72,7 +72,7 @@ impl Support {
         &self.z
     }
 
-    /// The non-zero terms `(j, z_j)` with `j ≥ first`, in column order.
+    /// The terms `(j, z_j)` to add with `j ≥ first`, in column order.
     fn terms(&self, first: usize) -> Terms<'_> {
         Terms { z: &self.z, mask: self.mask & u32::MAX.checked_shl(first as u32).unwrap_or(0) }
     }
