@@ -9,7 +9,7 @@ use serde_json::json;
 
 use crate::comfort;
 use crate::fmi::{Causality, Fmu, FmiError, Instance, ScalarType, Selection, Value as FmiValue};
-use crate::run::{assess, CurveShape, PassageSignal, Plan, RearDelay, Recording, Scenario, Signal, Slave, Stop, Table, Track, Value};
+use crate::run::{assess, CurveShape, NewColumn, PassageSignal, Plan, RearDelay, Recording, Scenario, Signal, Slave, Stop, Table, Track, Value};
 use crate::track::line::Component;
 use crate::track::{Passage, Wheelset};
 
@@ -256,7 +256,15 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
     };
     let mut warnings = scenario.warnings.clone();
     // Said now, before the run (a long run of an unstable vehicle is time lost), and kept in the summary.
-    let critical = if vehicle { crate::preflight::above_critical_speed(&mut instance, speed) } else { None };
+    // The vehicle FMU's stability, once: from the model crate with the run's
+    // settings (the summary's verdict), which is what the FMU's own
+    // criticalSpeed computes; any other FMU is asked for its criticalSpeed.
+    let verdict = (fmu.model_name() == model_description::MODEL_IDENTIFIER).then(|| crate::analysis::verdict::Verdict::of_settings(&set));
+    let critical = match &verdict {
+        _ if !vehicle => None,
+        Some(Ok(v)) => v.critical_speed_warning(),
+        _ => crate::preflight::above_critical_speed(&mut instance, speed),
+    };
     if let Some(w) = &critical {
         log::warn!(target: &scenario.name, "{w}");
     }
@@ -291,8 +299,15 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
     slave.instance.terminate().map_err(classify)?;
     let fmu_warnings: Vec<String> = slave.instance.log_messages().iter().filter(|m| m.level == log::Level::Warn).map(|m| m.text.clone()).collect();
     let mut recording = recording;
-    let assessed = if vehicle && speed > 0.0 { Some(add_distance_columns(drive.passage.as_deref(), speed, scenario.offset, &mut recording, step)) } else { None };
-    let wall_time = began.elapsed();
+    let ay = recording.column("carbody.ay");
+    let (assessed, sperling_wz, wall_time) = std::thread::scope(|s| {
+        // Sperling's index takes an FFT of the whole record, the longest work
+        // after the loop: on another core, beside the rest.
+        let sperling = s.spawn(|| ay.as_deref().filter(|a| a.len() > 1).and_then(|a| comfort::sperling_wz(a, 1.0 / step, comfort::Direction::Lateral).ok()));
+        let assessed = if vehicle && speed > 0.0 { Some(add_distance_columns(drive.passage.as_deref(), speed, scenario.offset, &mut recording, step)) } else { None };
+        let wall_time = began.elapsed();
+        (assessed, sperling.join().unwrap_or_else(|p| std::panic::resume_unwind(p)), wall_time)
+    });
 
     // Each warning once: the critical-speed one is also in the instance's log (it was logged under the run's name).
     let mut all_warnings: Vec<String> = Vec::new();
@@ -301,16 +316,16 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
             all_warnings.push(w);
         }
     }
-    let mut summary = summarise(scenario, fmu, &recording, &set, step, stop, wall_time, drive.curve_window, derivatives, &all_warnings);
+    let figures = Figures { wd_weighted: assessed.as_ref().and_then(|a| a.weighted.as_deref()), sperling_wz };
+    let mut summary = summarise(scenario, fmu, &recording, &set, step, stop, wall_time, drive.curve_window, derivatives, figures, &all_warnings);
     if let Some(extra) = assessed {
         extra.into_summary(scenario, &recording, speed, rear_offset, &mut summary);
     }
-    if fmu.model_name() == model_description::MODEL_IDENTIFIER {
-        // Whether the results are a steady response at all: the vehicle's stability at its speed.
-        match crate::analysis::verdict::Verdict::of_settings(&set) {
-            Ok(v) => v.insert_into(&mut summary),
-            Err(e) => summary["stabilityError"] = json!(e),
-        }
+    // Whether the results are a steady response at all: the vehicle's stability at its speed.
+    match verdict {
+        Some(Ok(v)) => v.insert_into(&mut summary),
+        Some(Err(e)) => summary["stabilityError"] = json!(e),
+        None => {}
     }
     Ok(Outcome { scenario: scenario.name.clone(), recording, summary, wall_time, loop_time, warnings })
 }
@@ -335,29 +350,29 @@ pub fn front_distances(passage: Option<&Passage>, speed: f64, offset: f64, times
 fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec: &mut Recording, step: f64) -> Assessed {
     // The passage's own numbers, so the columns are the inputs to the bit.
     let distance = front_distances(passage, speed, offset, &rec.time);
-    rec.insert_column(0, "distance", "m", &distance);
+    let mut columns = vec![NewColumn::new(0, "distance", "m", distance.clone())];
     if let Some(passage) = passage {
         let components: &[(Component, &str, &str)] = match passage.track {
             Track::Curve { .. } => &[(Component::Curvature, "track1.curvature", "1/m"), (Component::Cant, "track1.cant", "rad")],
             Track::Straight { .. } => &[(Component::Lateral, "track1.y", "m")],
             Track::Line { .. } => &[(Component::Lateral, "track1.y", "m"), (Component::Curvature, "track1.curvature", "1/m"), (Component::Cant, "track1.cant", "rad")],
         };
-        for (i, &(c, name, unit)) in components.iter().enumerate() {
+        for &(c, name, unit) in components {
             if rec.index(name).is_none() {
                 let v: Vec<f64> = rec.time.iter().map(|&t| passage.component(Wheelset::Front, c, t)).collect();
-                rec.insert_column(1 + i, name, unit, &v);
+                columns.push(NewColumn::new(0, name, unit, v));
             }
         }
     }
     let sample_rate = 1.0 / step;
     let (mut weighted, mut cy) = (None, None);
-    if let Some(ay) = rec.column("carbody.ay") {
+    if let (Some(j), Some(ay)) = (rec.index("carbody.ay"), rec.column("carbody.ay")) {
         if let Ok((w, c)) = comfort::en12299::weighted_and_continuous(&ay, sample_rate) {
-            let after = rec.index("carbody.ay").map_or(rec.width(), |j| j + 1);
-            rec.insert_column(after, "comfort.Cy", "m/s2", &c);
+            columns.push(NewColumn::new(j + 1, "comfort.Cy", "m/s2", c.clone()));
             (weighted, cy) = (Some(w), Some(c));
         }
     }
+    rec.insert_columns(columns);
     Assessed { distance, weighted, cy, sample_rate }
 }
 
@@ -395,6 +410,14 @@ impl Assessed {
     }
 }
 
+/// Comfort figures of `carbody.ay` computed before [`summarise`].
+struct Figures<'a> {
+    /// The series through EN 12299's Wd filter from rest, if already filtered.
+    wd_weighted: Option<&'a [f64]>,
+    /// Sperling's lateral `W_z` of the whole record, when it has one.
+    sperling_wz: Option<f64>,
+}
+
 /// `summary.json` of one run: what ran, how long it took, the key results.
 #[allow(clippy::too_many_arguments)]
 fn summarise(
@@ -407,6 +430,7 @@ fn summarise(
     wall: Duration,
     curve_window: Option<(f64, f64)>,
     derivatives: bool,
+    figures: Figures,
     warnings: &[String],
 ) -> serde_json::Value {
     let params: serde_json::Map<String, serde_json::Value> = set
@@ -423,10 +447,12 @@ fn summarise(
         results.insert("J5".into(), json!(rec.last("carbody.ayRms").unwrap_or_else(|| rms(&ay))));
         if ay.len() > 1 {
             results.insert("ayRmsSampled".into(), json!(rms(&ay[1..])));
-            if let Ok(wd) = comfort::wd_rms(&ay, 1.0 / dt) {
+            // The same filter from rest either way (comfort::wd_rms), so the same bits.
+            let wd = figures.wd_weighted.map_or_else(|| comfort::wd_rms(&ay, 1.0 / dt), |w| Ok(rms(w)));
+            if let Ok(wd) = wd {
                 results.insert("ayWdRms".into(), json!(wd));
             }
-            if let Ok(wz) = comfort::sperling_wz(&ay, 1.0 / dt, comfort::Direction::Lateral) {
+            if let Some(wz) = figures.sperling_wz {
                 results.insert("sperlingWz".into(), json!(wz));
             }
         }

@@ -57,6 +57,13 @@ impl Verdict {
         }
     }
 
+    /// The warning for a run at or above the critical speed, as
+    /// [`crate::preflight::above_critical_speed`] words it from an FMU's
+    /// `criticalSpeed` and `maxRealEigenvalue`.
+    pub fn critical_speed_warning(&self) -> Option<String> {
+        crate::preflight::critical_speed_warning(self.speed, self.critical_speed.value(), Some(self.max_real_eigenvalue))
+    }
+
     /// One sentence with readable numbers, e.g. for stderr.
     pub fn describe(&self) -> String {
         let critical = match self.critical_speed {

@@ -7,6 +7,6 @@ pub mod scenario;
 pub mod signal;
 
 pub use engine::{Plan, Slave, StepFailure};
-pub use results::{every, write_atomically, write_json, Recording, WriteError};
+pub use results::{every, write_atomically, write_json, NewColumn, Recording, WriteError};
 pub use scenario::{Assess, RearDelay, Scenario, ScenarioError, Stop, Track, Value, Written};
 pub use signal::{CurveShape, LineSignal, PassageSignal, RecordSignal, Scaled, Signal, Table, Zero};

@@ -7,6 +7,22 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// A column for [`Recording::insert_columns`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewColumn {
+    /// Before this column of the recording as it stands.
+    pub at: usize,
+    pub name: String,
+    pub unit: String,
+    pub values: Vec<f64>,
+}
+
+impl NewColumn {
+    pub fn new(at: usize, name: &str, unit: &str, values: Vec<f64>) -> NewColumn {
+        NewColumn { at, name: name.to_string(), unit: unit.to_string(), values }
+    }
+}
+
 /// Outputs at every communication point, in memory.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Recording {
@@ -42,22 +58,36 @@ impl Recording {
         self.data.extend_from_slice(row);
     }
 
-    /// Inserts a column (one value per time) before column `at`.
-    pub fn insert_column(&mut self, at: usize, name: &str, unit: &str, values: &[f64]) {
-        assert_eq!(values.len(), self.len(), "one value per recorded time");
-        let (w, at) = (self.width(), at.min(self.width()));
-        let mut data = Vec::with_capacity(self.len() * (w + 1));
-        for (row, v) in self.data.chunks_exact(w.max(1)).zip(values).take(self.len()) {
-            data.extend_from_slice(&row[..at]);
-            data.push(*v);
-            data.extend_from_slice(&row[at..]);
+    /// Inserts `columns` (one value per recorded time each), each before
+    /// column `at` of the recording as it stands (past the last: at the end;
+    /// several at one `at` in their order). In place, rows moved from the
+    /// last: a long run's recording is tens of megabytes, and a fresh buffer
+    /// for it costs more in page faults than the copying itself.
+    pub fn insert_columns(&mut self, mut columns: Vec<NewColumn>) {
+        let (n, w, k) = (self.len(), self.width(), columns.len());
+        for c in &mut columns {
+            assert_eq!(c.values.len(), n, "one value per recorded time: {}", c.name);
+            c.at = c.at.min(w);
         }
-        if w == 0 {
-            data = values.to_vec();
+        columns.sort_by_key(|c| c.at); // stable: one position keeps its order
+        self.data.resize(n * (w + k), 0.0);
+        // Row i moves from i·w to i·(w + k), never onto a row not yet moved;
+        // within it, the pieces between new columns go right first.
+        for i in (0..n).rev() {
+            let (from, to) = (i * w, i * (w + k));
+            let mut end = w;
+            for (j, c) in columns.iter().enumerate().rev() {
+                self.data.copy_within(from + c.at..from + end, to + c.at + j + 1);
+                self.data[to + c.at + j] = c.values[i];
+                end = c.at;
+            }
+            self.data.copy_within(from..from + end, to);
         }
-        self.data = data;
-        self.names.insert(at, name.to_string());
-        self.units.insert(at, unit.to_string());
+        for (j, c) in columns.into_iter().enumerate() {
+            // Each earlier insertion moved the later positions by one.
+            self.names.insert(c.at + j, c.name);
+            self.units.insert(c.at + j, c.unit);
+        }
     }
 
     pub fn index(&self, name: &str) -> Option<usize> {
@@ -196,6 +226,54 @@ mod tests {
         assert_eq!(row, vec![0.0, 0.1, 1e-300]);
         let row: Vec<f64> = lines.next().unwrap().split(',').map(|s| s.parse().unwrap()).collect();
         assert_eq!(row, vec![0.001, -2.5e7, f64::MIN_POSITIVE]);
+    }
+
+    #[test]
+    fn columns_are_inserted_where_asked() {
+        let mut r = Recording::new(vec!["a".into(), "b".into()], vec!["m".into(), "s".into()], 2);
+        r.push(0.0, &[1.0, 2.0]);
+        r.push(1.0, &[3.0, 4.0]);
+        r.insert_columns(vec![
+            NewColumn::new(9, "end", "", vec![50.0, 51.0]),
+            NewColumn::new(1, "mid", "N", vec![30.0, 31.0]),
+            NewColumn::new(0, "first", "m", vec![10.0, 11.0]),
+            NewColumn::new(0, "second", "rad", vec![20.0, 21.0]),
+        ]);
+        assert_eq!(r.names, ["first", "second", "a", "mid", "b", "end"]);
+        assert_eq!(r.units, ["m", "rad", "m", "N", "s", ""]);
+        assert_eq!(r.data, [10.0, 20.0, 1.0, 30.0, 2.0, 50.0, 11.0, 21.0, 3.0, 31.0, 4.0, 51.0]);
+        assert_eq!(r.column("mid"), Some(vec![30.0, 31.0]));
+        // Into an empty-width recording: the columns alone.
+        let mut e = Recording::new(Vec::new(), Vec::new(), 1);
+        e.push(0.0, &[]);
+        e.insert_columns(vec![NewColumn::new(0, "x", "m", vec![7.0])]);
+        assert_eq!((e.names.clone(), e.data.clone()), (vec!["x".to_string()], vec![7.0]));
+    }
+
+    /// In place, against building each row anew.
+    #[test]
+    fn columns_inserted_in_place_are_the_rows_built_anew() {
+        let (n, w) = (57, 7);
+        let names: Vec<String> = (0..w).map(|j| format!("c{j}")).collect();
+        let mut r = Recording::new(names, vec![String::new(); w], n);
+        for i in 0..n {
+            r.push(i as f64, &(0..w).map(|j| (i * w + j) as f64).collect::<Vec<_>>());
+        }
+        let ats = [3, 0, 7, 3, 5];
+        let new: Vec<Vec<f64>> = (0..ats.len()).map(|k| (0..n).map(|i| -((k * 1000 + i) as f64)).collect()).collect();
+        let mut expected = Vec::new();
+        for i in 0..n {
+            for j in 0..=w {
+                // New columns before column j, in the order given.
+                expected.extend(ats.iter().zip(&new).filter(|(&at, _)| at == j).map(|(_, v)| v[i]));
+                if j < w {
+                    expected.push((i * w + j) as f64);
+                }
+            }
+        }
+        r.insert_columns(ats.iter().zip(&new).enumerate().map(|(k, (&at, v))| NewColumn::new(at, &format!("n{k}"), "", v.clone())).collect());
+        assert_eq!(r.data, expected);
+        assert_eq!(r.names, ["n1", "c0", "c1", "c2", "n0", "n3", "c3", "c4", "n4", "c5", "c6", "n2"]);
     }
 
     #[test]
