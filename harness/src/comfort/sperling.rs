@@ -24,7 +24,10 @@
 //! with its 1.5th power), which is why PSD-based evaluations use the
 //! quadratic form; it is the one used here for time series as well.
 
-use realfft::RealFftPlanner;
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
+
+use realfft::{RealFftPlanner, RealToComplex};
 
 use super::{check_psd, check_samples, integrate_psd, ComfortError};
 
@@ -70,8 +73,7 @@ pub fn sperling_wz(samples: &[f64], sample_rate: f64, direction: Direction) -> R
     check_samples(samples, needed)?;
     let n = samples.len();
     let mean = samples.iter().sum::<f64>() / n as f64;
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(n);
+    let fft = forward_plan(n);
     let mut buffer: Vec<f64> = samples.iter().map(|x| x - mean).collect();
     let mut spectrum = fft.make_output_vec();
     fft.process(&mut buffer, &mut spectrum).expect("buffers are the plan's own");
@@ -91,6 +93,28 @@ pub fn sperling_wz(samples: &[f64], sample_rate: f64, direction: Direction) -> R
     Ok(sum.powf(0.15))
 }
 
+/// Plans kept for [`forward_plan`]: studies rate run after run of one length.
+const PLANS_KEPT: usize = 4;
+
+/// The real FFT of length `n`, from the few last planned. Planning is most of
+/// the work for lengths with a large prime factor (a run of 161,290 steps has
+/// 161,291 = 13 · 19 · 653 samples: 3x the transform itself), and a study's
+/// runs all have one length.
+fn forward_plan(n: usize) -> Arc<dyn RealToComplex<f64>> {
+    static PLANS: Mutex<VecDeque<Arc<dyn RealToComplex<f64>>>> = Mutex::new(VecDeque::new());
+    // A panic elsewhere while holding the lock leaves the plans as they were: still usable.
+    let mut plans = PLANS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(i) = plans.iter().position(|p| p.len() == n) {
+        let plan = plans.remove(i).expect("found above");
+        plans.push_front(plan.clone());
+        return plan;
+    }
+    let plan = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    plans.truncate(PLANS_KEPT - 1);
+    plans.push_front(plan.clone());
+    plan
+}
+
 /// `W_z` of a stationary acceleration given by its one-sided PSD `density`
 /// [(m/s²)²/Hz] on the grid `frequency` [Hz]: `(2 ∫ G B² df)^0.15` over
 /// 0.5–30 Hz (G in (cm/s²)²/Hz), trapezoidal with the band edges interpolated.
@@ -104,6 +128,28 @@ pub fn sperling_wz_from_psd(frequency: &[f64], density: &[f64], direction: Direc
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A kept plan gives the bits of a fresh one, whichever lengths came between.
+    #[test]
+    fn kept_plans_give_the_bits_of_fresh_ones() {
+        let record = |n: usize| -> Vec<f64> { (0..n).map(|i| ((i * 7919 % 1013) as f64 - 506.0) * 1e-3).collect() };
+        let fresh = |x: &[f64]| {
+            let fft = RealFftPlanner::<f64>::new().plan_fft_forward(x.len());
+            let (mut buffer, mut spectrum) = (x.to_vec(), fft.make_output_vec());
+            fft.process(&mut buffer, &mut spectrum).unwrap();
+            spectrum
+        };
+        for n in [2001, 2000, 3001, 2001, 4001, 5001, 6001, 2000, 2001] {
+            let x = record(n);
+            let fft = forward_plan(n);
+            assert_eq!(fft.len(), n);
+            let (mut buffer, mut spectrum) = (x.clone(), fft.make_output_vec());
+            fft.process(&mut buffer, &mut spectrum).unwrap();
+            assert_eq!(spectrum, fresh(&x), "n = {n}");
+        }
+        let x = record(2001);
+        assert_eq!(sperling_wz(&x, 1000.0, Direction::Lateral), sperling_wz(&x, 1000.0, Direction::Lateral));
+    }
 
     /// `B³ ≈ 0.896¹⁰ F(f)/f` with Sperling's vertical `F(f) = 0.325 f²` (0.5–5.9 Hz).
     #[test]
