@@ -294,7 +294,15 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
     slave.set_inputs(&u0).map_err(RunError::Fmu)?;
     slave.instance.exit_initialization_mode().map_err(classify)?;
     let loop_began = Instant::now();
-    let recording = plan.execute(&mut slave, &mut |done| progress(done, steps)).map_err(|e| RunError::Fmu(e.to_string()))?;
+    let rated = plan.names.iter().any(|n| n == "carbody.ay");
+    let recording = std::thread::scope(|s| {
+        // Sperling's FFT has the record's length already: planned on another core meanwhile.
+        if rated {
+            s.spawn(|| comfort::plan_sperling(steps + 1));
+        }
+        plan.execute(&mut slave, &mut |done| progress(done, steps))
+    })
+    .map_err(|e| RunError::Fmu(e.to_string()))?;
     let loop_time = loop_began.elapsed();
     slave.instance.terminate().map_err(classify)?;
     let fmu_warnings: Vec<String> = slave.instance.log_messages().iter().filter(|m| m.level == log::Level::Warn).map(|m| m.text.clone()).collect();

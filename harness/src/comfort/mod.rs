@@ -12,7 +12,7 @@ pub mod wd;
 
 use std::fmt;
 
-pub use sperling::{sperling_weighting, sperling_wz, sperling_wz_from_psd, sperling_wz_sine, Direction, SPERLING_BAND};
+pub use sperling::{plan_sperling, sperling_weighting, sperling_wz, sperling_wz_from_psd, sperling_wz_sine, Direction, SPERLING_BAND};
 pub use wd::{wd_gain, wd_response, wd_rms, wd_rms_from_psd, wd_weighted, WdFilter};
 
 /// Why a comfort value could not be computed.

@@ -115,6 +115,12 @@ fn forward_plan(n: usize) -> Arc<dyn RealToComplex<f64>> {
     plan
 }
 
+/// Plans the FFT [`sperling_wz`] takes of a record of `samples`, ahead of
+/// the record (on another core while a run computes it).
+pub fn plan_sperling(samples: usize) {
+    forward_plan(samples);
+}
+
 /// `W_z` of a stationary acceleration given by its one-sided PSD `density`
 /// [(m/s²)²/Hz] on the grid `frequency` [Hz]: `(2 ∫ G B² df)^0.15` over
 /// 0.5–30 Hz (G in (cm/s²)²/Hz), trapezoidal with the band edges interpolated.
