@@ -145,6 +145,23 @@ impl<M: Model> Instance<M> {
     /// Sets values of one type, all or none.
     pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
         let table = self.table.get();
+        // The master's every step: finite inputs only, checked in one pass
+        // with nothing allocated. Anything else (or a refusal, for its
+        // message) takes the general path below, which checks from the start.
+        let inputs_only = ty == Type::Real && vrs.iter().zip(values).fold(true, |ok, (&vr, &value)| ok & (table.input_slot_of(vr).is_some() & value.is_finite()));
+        if inputs_only {
+            self.spare.inputs_before.clone_from(&self.signals.inputs);
+            for (&vr, &value) in vrs.iter().zip(values) {
+                if let Some(slot) = table.input_slot_of(vr) {
+                    self.signals.inputs[slot] = value;
+                }
+            }
+            if let Err(e) = self.model.set_inputs(table.variables(), vrs, values, &self.signals) {
+                std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_before);
+                return Err(e);
+            }
+            return Ok(());
+        }
         let mut changes = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = table.variable(vr, ty)?;
@@ -231,17 +248,21 @@ impl<M: Model> Instance<M> {
         if !table.description.can_interpolate_inputs {
             return Err("input derivatives are not supported (canInterpolateInputs = false)".into());
         }
-        // Checked completely first, then written in place.
-        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let v = table.variable(vr, Type::Real)?;
-            if table.input_slot(v).is_none() {
-                return Err(format!("variable {} is not an input: only inputs take derivatives", v.name));
-            };
-            if order != 1 {
-                return Err(format!("derivative order {order} for {} is not supported: only order 1 (maxInputDerivativeOrder)", v.name));
-            }
-            if !value.is_finite() {
-                return Err(format!("derivative of {} = {value} is not allowed: it must be finite", v.name));
+        // Checked completely first (one pass, no early exit: the usual call
+        // passes), then written in place; a refusal is named by the loop below.
+        let valid = vrs.iter().zip(orders).zip(values).fold(true, |ok, ((&vr, &order), &value)| ok & (table.input_slot_of(vr).is_some() & (order == 1) & value.is_finite()));
+        if !valid {
+            for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+                let v = table.variable(vr, Type::Real)?;
+                if table.input_slot(v).is_none() {
+                    return Err(format!("variable {} is not an input: only inputs take derivatives", v.name));
+                };
+                if order != 1 {
+                    return Err(format!("derivative order {order} for {} is not supported: only order 1 (maxInputDerivativeOrder)", v.name));
+                }
+                if !value.is_finite() {
+                    return Err(format!("derivative of {} = {value} is not allowed: it must be finite", v.name));
+                }
             }
         }
         let n = table.n_inputs();
@@ -253,8 +274,9 @@ impl<M: Model> Instance<M> {
             zeros
         });
         for (&vr, &value) in vrs.iter().zip(values) {
-            let slot = table.variable(vr, Type::Real).ok().and_then(|v| table.input_slot(v)).expect("checked above");
-            slopes[slot] = value;
+            if let Some(slot) = table.input_slot_of(vr) {
+                slopes[slot] = value;
+            }
         }
         Ok(())
     }
@@ -291,12 +313,15 @@ impl<M: Model> Instance<M> {
             return Err(format!("currentCommunicationPoint = {current} is not the FMU's time {time}: it must equal the end of the previous step"));
         }
         let mut inputs_end = std::mem::take(&mut self.spare.inputs_end);
-        inputs_end.clear();
-        match &self.signals.slopes {
-            Some(s) => inputs_end.extend(self.signals.inputs.iter().zip(s).map(|(u, s)| u + h * s)),
-            None => inputs_end.extend_from_slice(&self.signals.inputs),
+        inputs_end.clone_from(&self.signals.inputs);
+        if let Some(s) = &self.signals.slopes {
+            for (u, s) in inputs_end.iter_mut().zip(s) {
+                *u += h * s;
+            }
         }
-        if let Some((i, _)) = inputs_end.iter().enumerate().find(|(_, u)| !u.is_finite()) {
+        // One pass without an early exit (it vectorises); the name only on a refusal.
+        if !inputs_end.iter().fold(true, |ok, u| ok & u.is_finite()) {
+            let i = inputs_end.iter().position(|u| !u.is_finite()).unwrap_or(0);
             let table = self.table.get();
             let name = table.variables().iter().filter(|v| v.causality == Causality::Input).nth(i).map_or("?", |v| v.name.as_str());
             return Err(format!("the step of {h} s would take input {name} beyond the finite numbers along its derivative; the state is unchanged"));

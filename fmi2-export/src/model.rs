@@ -131,6 +131,15 @@ pub trait Model: Sized + Send + 'static {
     /// as they will be if this succeeds.
     fn set(&mut self, changes: &[(&Variable<Self::Binding>, f64)], signals: &Signals) -> Result<(), CallError>;
 
+    /// [`Model::set`] when every change is an input (`vrs[i]` takes
+    /// `values[i]`, all checked), the master's call of every step; `signals`
+    /// holds them already. Same contract and messages; the default lists the
+    /// changes for [`Model::set`], a model may answer without that list.
+    fn set_inputs(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], values: &[f64], signals: &Signals) -> Result<(), CallError> {
+        let changes: Vec<(&Variable<Self::Binding>, f64)> = vrs.iter().zip(values).map(|(&vr, &value)| (&variables[vr as usize], value)).collect();
+        self.set(&changes, signals)
+    }
+
     /// The value of a String parameter (only called for String variables;
     /// the default serves models that have none).
     fn get_string(&mut self, variable: &Variable<Self::Binding>) -> Result<String, CallError> {

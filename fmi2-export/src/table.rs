@@ -51,6 +51,8 @@ pub struct Table<B> {
     pub guid: String,
     /// For each value reference, its index among the Real inputs.
     input_slot: Vec<Option<usize>>,
+    /// How many of them are inputs (asked by every `fmi2SetRealInputDerivatives`).
+    n_inputs: usize,
     /// Model Exchange: `(state, derivative)` value references, in the order of the state vector.
     states: Vec<(u32, u32)>,
 }
@@ -78,7 +80,7 @@ impl<B: std::fmt::Debug> Table<B> {
             assert_eq!(description.variables[d as usize].causality, Causality::Local, "derivatives are locals");
         }
         let guid = guid_of(&description);
-        Table { description, guid, input_slot, states }
+        Table { description, guid, input_slot, n_inputs: next, states }
     }
 }
 
@@ -88,10 +90,9 @@ impl<B> Table<B> {
     }
 
     pub fn n_inputs(&self) -> usize {
-        self.input_slot.iter().flatten().count()
+        self.n_inputs
     }
 
-    /// Index of `v` among the inputs, if it is one.
     /// Model Exchange: `(state, derivative)` value references in state-vector order.
     pub fn states(&self) -> &[(u32, u32)] {
         &self.states
@@ -107,8 +108,15 @@ impl<B> Table<B> {
         self.states.iter().position(|&(_, d)| d == v.value_reference)
     }
 
+    /// Index of `v` among the inputs, if it is one.
     pub fn input_slot(&self, v: &Variable<B>) -> Option<usize> {
-        self.input_slot.get(v.value_reference as usize).copied().flatten()
+        self.input_slot_of(v.value_reference)
+    }
+
+    /// Index among the inputs of the variable behind `vr`, if it is an input
+    /// (and so a known Real): the whole check of an input's reference.
+    pub fn input_slot_of(&self, vr: u32) -> Option<usize> {
+        self.input_slot.get(vr as usize).copied().flatten()
     }
 
     /// Whether every value reference is known and of type `ty`: the cheap

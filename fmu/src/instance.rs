@@ -20,6 +20,8 @@ struct Reads {
     vrs: Vec<u32>,
     places: Vec<u16>,
     any_output: bool,
+    /// Every one in the array: the values are copied from it, nothing else asked.
+    only_outputs: bool,
 }
 
 impl Reads {
@@ -33,6 +35,7 @@ impl Reads {
             self.places.clear();
             self.places.extend(vrs.iter().map(|&vr| slots.get(vr as usize).copied().flatten().unwrap_or(Reads::ELSEWHERE)));
             self.any_output = self.places.iter().any(|&k| k != Reads::ELSEWHERE);
+            self.only_outputs = self.places.iter().all(|&k| k != Reads::ELSEWHERE);
         }
     }
 }
@@ -42,10 +45,11 @@ pub struct VehicleInstance {
     pub(crate) delay_rear: bool,
     pub(crate) sim: Simulator,
     pub(crate) history: DelayLine,
-    /// For the inputs and time the shell last handed over.
-    outputs: Option<Outputs>,
-    /// The same as an array (`Outputs::to_array`), read by value reference through `slots`.
-    flat: [f64; Outputs::LEN],
+    /// The outputs for the inputs and time the shell last handed over, as an
+    /// array (`Outputs::to_array`) with `carbody.ayRms` after them ([`AY_RMS`]),
+    /// read by value reference through `slots`; valid while `fresh`.
+    flat: [f64; FLAT],
+    fresh: bool,
     /// For each value reference of an output, its place in `flat`.
     slots: Vec<Option<u16>>,
     /// The places of the last list of references read together (a master reads the same every step).
@@ -61,6 +65,12 @@ pub struct VehicleInstance {
     undo: SimulatorState,
 }
 
+/// The outputs' array: [`Outputs::to_array`], then the running RMS (kept by
+/// the simulator), padded to a power of two: a place masked with `FLAT - 1`
+/// is then in bounds for the compiler too, and the copy of every step has no checks.
+const FLAT: usize = (Outputs::LEN + 1).next_power_of_two();
+const AY_RMS: usize = Outputs::LEN;
+
 /// The shell's inputs (table order) as the model's input vector:
 /// `[yt1, κ1, θ1, yt2, κ2, θ2]`, then the ports (`Inputs::to_vector`).
 fn vector(u: &[f64]) -> [f64; N_INPUTS] {
@@ -69,7 +79,7 @@ fn vector(u: &[f64]) -> [f64; N_INPUTS] {
 
 impl VehicleInstance {
     pub(crate) fn invalidate(&mut self) {
-        self.outputs = None;
+        self.fresh = false;
     }
 
     /// After the parameters changed under it (a restored FMU state of another vehicle).
@@ -105,6 +115,18 @@ impl VehicleInstance {
         self.first_non_finite(&signals.inputs, signals.time)
     }
 
+    /// Only inputs changed (`signals` holds them): no vehicle to rebuild, but
+    /// the outputs must stay finite; `changes` lists them for the refusal.
+    fn inputs_changed<'a>(&mut self, signals: &Signals, changes: impl FnOnce() -> Vec<(&'a str, f64)>) -> Result<(), CallError> {
+        self.invalidate();
+        if let Some((name, value)) = self.first_non_finite_signal(signals) {
+            self.invalidate();
+            let set: Vec<String> = changes().iter().map(|(v, value)| format!("{v} = {value:e}")).collect();
+            return Err(format!("{} would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)", set.join(", ")));
+        }
+        Ok(())
+    }
+
     /// Moves the simulator to `state` (`Err` if the simulator refuses it),
     /// unless that makes an input or output non-finite: then the state before
     /// stays and the signal is named.
@@ -130,21 +152,22 @@ impl VehicleInstance {
             return None;
         }
         // Next cheapest: a finite sum of every output and input means each is finite.
-        let sum = self.outputs(inputs, time).sum() + ay_rms + inputs.iter().sum::<f64>();
+        let sum = self.outputs(inputs, time).iter().sum::<f64>() + inputs.iter().sum::<f64>();
         if sum.is_finite() {
             return None;
         }
         let (vr, value) = (0..self.signals.len())
             .map(|k| {
                 let (binding, vr) = self.signals[k];
-                (vr, self.value(binding, "", inputs, time).unwrap_or(f64::NAN))
+                (vr, self.value(vr, binding, "", inputs, time).unwrap_or(f64::NAN))
             })
             .find(|(_, value)| !value.is_finite())?;
         // Rare: the names are looked up in a table built for the message (no static).
         Some((model_description::build_table()[vr as usize].name.clone(), value))
     }
 
-    fn value(&mut self, binding: Binding, name: &str, inputs: &[f64], time: f64) -> Result<f64, CallError> {
+    /// The value of variable `vr`, bound to `binding`.
+    fn value(&mut self, vr: u32, binding: Binding, name: &str, inputs: &[f64], time: f64) -> Result<f64, CallError> {
         let calculated = |r: Result<f64, NoEigenvalues>| r.map_err(|e| format!("{name} cannot be computed: {e}"));
         Ok(match binding {
             Binding::Input(j) => inputs[j],
@@ -163,9 +186,9 @@ impl VehicleInstance {
                     Calculated::CriticalSpeed => calculated(self.critical_speed())?,
                 }
             }
-            Binding::Output(q) => match q.eval(self.outputs(inputs, time)) {
-                Some(v) => v,
-                None => self.sim.ay_rms(),
+            Binding::Output(_) => match self.slots.get(vr as usize).copied().flatten() {
+                Some(k) => self.outputs(inputs, time)[usize::from(k)],
+                None => return Err(format!("{name} has no place among the outputs")),
             },
             Binding::State(k) => self.full_state()[k],
             Binding::Derivative(k) => self.full_derivatives(inputs, time)[k],
@@ -251,13 +274,14 @@ impl VehicleInstance {
     }
 
     /// Computed once for the inputs and time the shell hands over (until they change).
-    fn outputs(&mut self, inputs: &[f64], time: f64) -> &Outputs {
-        if self.outputs.is_none() {
+    fn outputs(&mut self, inputs: &[f64], time: f64) -> &[f64; FLAT] {
+        if !self.fresh {
             let outputs = self.sim.outputs(&self.effective_inputs(inputs, time));
-            self.flat = outputs.to_array();
-            self.outputs = Some(outputs);
+            self.flat[..Outputs::LEN].copy_from_slice(&outputs.to_array());
+            self.flat[AY_RMS] = self.sim.ay_rms();
+            self.fresh = true;
         }
-        self.outputs.as_ref().expect("computed above")
+        &self.flat
     }
 
     /// The step itself; on an error the caller puts everything back.
@@ -341,32 +365,40 @@ impl Model for VehicleInstance {
             .collect();
         let sim = Simulator::new(&params);
         let undo = sim.state().clone();
-        // Where each output is in the array form: the output read from outputs numbered by their place.
+        // Where each output is in the array form: the output read from outputs
+        // numbered by their place; the one they do not hold is the running RMS.
         let numbered = Outputs::from_array(std::array::from_fn(|k| k as f64));
         let mut slots = vec![None; variables.len()];
         for v in variables {
             if let Binding::Output(q) = v.binding {
-                slots[v.value_reference as usize] = q.eval(&numbered).map(|k| k as u16);
+                slots[v.value_reference as usize] = Some(q.eval(&numbered).map_or(AY_RMS, |k| k as usize) as u16);
             }
         }
-        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), outputs: None, flat: [0.0; Outputs::LEN], slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
+        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), flat: [0.0; FLAT], fresh: false, slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
         // The master's every step: an output once the outputs are computed.
-        if let (Some(Some(k)), Some(_)) = (self.slots.get(v.value_reference as usize), &self.outputs) {
+        if let (Some(Some(k)), true) = (self.slots.get(v.value_reference as usize), self.fresh) {
             return Ok(self.flat[usize::from(*k)]);
         }
-        self.value(v.binding, &v.name, &signals.inputs, signals.time)
+        self.value(v.value_reference, v.binding, &v.name, &signals.inputs, signals.time)
     }
 
     /// The outputs from their array, computed once for the call.
     fn get_many(&mut self, variables: &[Variable<Binding>], vrs: &[u32], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
-        let mut reads = std::mem::take(&mut self.reads);
-        reads.update(vrs, &self.slots);
-        if reads.any_output {
+        self.reads.update(vrs, &self.slots);
+        if self.reads.any_output {
             self.outputs(&signals.inputs, signals.time);
         }
+        if self.reads.only_outputs {
+            // The master's every step: a copy from the array, nothing to refuse.
+            for (o, &k) in out.iter_mut().zip(&self.reads.places) {
+                *o = self.flat[usize::from(k) & (FLAT - 1)];
+            }
+            return Ok(());
+        }
+        let reads = std::mem::take(&mut self.reads);
         let mut outcome = Ok(());
         for ((&vr, &k), o) in vrs.iter().zip(&reads.places).zip(out.iter_mut()) {
             if k != Reads::ELSEWHERE {
@@ -375,7 +407,7 @@ impl Model for VehicleInstance {
             }
             let v = &variables[vr as usize];
             if v.causality != Causality::Input {
-                match self.value(v.binding, &v.name, &signals.inputs, signals.time) {
+                match self.value(vr, v.binding, &v.name, &signals.inputs, signals.time) {
                     Ok(value) => *o = value,
                     Err(e) => {
                         outcome = Err(e);
@@ -392,14 +424,7 @@ impl Model for VehicleInstance {
     /// gives no usable model (extreme masses, say).
     fn set(&mut self, changes: &[(&Variable<Binding>, f64)], signals: &Signals) -> Result<(), CallError> {
         if changes.iter().all(|(v, _)| matches!(v.binding, Binding::Input(_))) {
-            // Inputs only, the master's call of every step: no vehicle to rebuild.
-            self.invalidate();
-            if let Some((name, value)) = self.first_non_finite_signal(signals) {
-                self.invalidate();
-                let set: Vec<String> = changes.iter().map(|(v, value)| format!("{} = {value:e}", v.name)).collect();
-                return Err(format!("{} would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)", set.join(", ")));
-            }
-            return Ok(());
+            return self.inputs_changed(signals, || changes.iter().map(|(v, value)| (v.name.as_str(), *value)).collect());
         }
         let mut params = self.params.clone();
         let mut params_changed = false;
@@ -449,6 +474,15 @@ impl Model for VehicleInstance {
             return Err(format!("{} would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)", set.join(", ")));
         }
         Ok(())
+    }
+
+    /// The master's call of every step, without a list of changes.
+    fn set_inputs(&mut self, variables: &[Variable<Binding>], vrs: &[u32], values: &[f64], signals: &Signals) -> Result<(), CallError> {
+        if vrs.iter().all(|&vr| matches!(variables[vr as usize].binding, Binding::Input(_))) {
+            return self.inputs_changed(signals, || vrs.iter().zip(values).map(|(&vr, &value)| (variables[vr as usize].name.as_str(), value)).collect());
+        }
+        let changes: Vec<(&Variable<Binding>, f64)> = vrs.iter().zip(values).map(|(&vr, &value)| (&variables[vr as usize], value)).collect();
+        self.set(&changes, signals)
     }
 
     /// Starts the run from rest; warns if the vehicle is unstable at `V`.

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use super::binding::{binary_path, Binding, Origin};
-use super::description::{ModelDescription, ScalarType, ScalarVariable};
+use super::description::{Causality, ModelDescription, ScalarType, ScalarVariable};
 use super::error::{FmiError, ImportError};
 use super::instance::{Instance, InstanceOptions};
 use super::rules;
@@ -305,6 +305,9 @@ pub struct Selection {
     pub(crate) indices: Vec<usize>,
     /// Phases in which all of them may be set.
     pub(crate) settable: PhaseSet,
+    /// The causality they all have (`None` if they differ or there are none):
+    /// the derivative calls check it once, not per variable and call.
+    pub(crate) causality: Option<Causality>,
 }
 
 impl Selection {
@@ -315,10 +318,15 @@ impl Selection {
             refs: Vec::new(),
             indices: Vec::new(),
             settable: rules::SET_VALUES,
+            causality: None,
         }
     }
 
     fn push(&mut self, index: usize, variable: &ScalarVariable, settable: PhaseSet) {
+        self.causality = match self.indices.is_empty() {
+            true => Some(variable.causality),
+            false => self.causality.filter(|&c| c == variable.causality),
+        };
         self.refs.push(variable.value_reference);
         self.indices.push(index);
         self.settable = self.settable.intersection(settable);

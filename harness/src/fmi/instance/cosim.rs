@@ -41,6 +41,9 @@ impl Instance {
         function: &'static str,
         causality: Causality,
     ) -> FmiResult<()> {
+        if selection.causality == Some(causality) {
+            return Ok(());
+        }
         for &index in &selection.indices {
             let variable = &self.shared.description.variables[index];
             if variable.causality != causality {

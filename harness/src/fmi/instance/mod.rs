@@ -241,7 +241,17 @@ impl Instance {
     }
 
     /// Turns a returned status into a result, updating the phase and the warning count.
+    /// `fmi2OK`, the answer of nearly every call, is decided inline.
+    #[inline]
     fn finish(&mut self, function: &'static str, mark: u64, raw: fmi2Status) -> FmiResult<()> {
+        if raw == fmi2Status_fmi2OK {
+            return Ok(());
+        }
+        self.finish_other(function, mark, raw)
+    }
+
+    #[cold]
+    fn finish_other(&mut self, function: &'static str, mark: u64, raw: fmi2Status) -> FmiResult<()> {
         let status = Status::from_raw(raw);
         match status {
             Status::Ok => return Ok(()),
