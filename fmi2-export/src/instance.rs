@@ -29,9 +29,19 @@ struct Spare {
     inputs_before: Vec<f64>,
     inputs_end: Vec<f64>,
     slopes: Vec<f64>,
-    /// The references of the last `get` that passed the checks, its type and
-    /// whether it holds an input: a master reads the same list every step.
-    checked_get: Option<(Type, Vec<u32>, bool)>,
+    /// The references of the last `get` that passed the checks: a master
+    /// reads the same list every step.
+    checked_get: CheckedList,
+}
+
+/// A list of references that passed the checks of one type.
+#[derive(Default)]
+struct CheckedList {
+    ty: Option<Type>,
+    vrs: Vec<u32>,
+    has_inputs: bool,
+    /// Changes with the list: the model's [`Model::get_many`] knows its list by it.
+    number: u64,
 }
 
 /// Relative tolerance for `currentCommunicationPoint` against the FMU's time.
@@ -144,7 +154,7 @@ impl<M: Model> Instance<M> {
 
     /// Sets values of one type, all or none.
     pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
-        let table = self.table.get();
+        let table = self.table.borrow();
         // The master's every step: finite inputs only, checked in one pass
         // with nothing allocated. Anything else (or a refusal, for its
         // message) takes the general path below, which checks from the start.
@@ -212,27 +222,24 @@ impl<M: Model> Instance<M> {
 
     /// Gets values of one type; every reference is checked before any value is written.
     pub fn get(&mut self, ty: Type, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
-        let table = self.table.get();
+        let table = self.table.borrow();
         let variables = table.variables();
-        let has_inputs = match &self.spare.checked_get {
-            Some((t, last, has_inputs)) if *t == ty && last.as_slice() == vrs => *has_inputs,
-            _ => {
-                if !table.all_of_type(vrs, ty) {
-                    for &vr in vrs {
-                        table.variable(vr, ty)?;
-                    }
+        let checked = &mut self.spare.checked_get;
+        if checked.ty != Some(ty) || checked.vrs.as_slice() != vrs {
+            if !table.all_of_type(vrs, ty) {
+                for &vr in vrs {
+                    table.variable(vr, ty)?;
                 }
-                let has_inputs = vrs.iter().any(|&vr| table.input_slot(&variables[vr as usize]).is_some());
-                let mut last = self.spare.checked_get.take().map(|(_, v, _)| v).unwrap_or_default();
-                last.clear();
-                last.extend_from_slice(vrs);
-                self.spare.checked_get = Some((ty, last, has_inputs));
-                has_inputs
             }
-        };
+            checked.has_inputs = vrs.iter().any(|&vr| table.input_slot_of(vr).is_some());
+            checked.ty = Some(ty);
+            checked.vrs.clear();
+            checked.vrs.extend_from_slice(vrs);
+            checked.number += 1;
+        }
         // The model's values in one call, then the inputs the shell keeps.
-        self.model.get_many(variables, vrs, &self.signals, values)?;
-        if has_inputs {
+        self.model.get_many(variables, vrs, checked.number, &self.signals, values)?;
+        if checked.has_inputs {
             for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
                 if let Some(slot) = table.input_slot(&variables[vr as usize]) {
                     *out = self.signals.inputs[slot];
@@ -244,7 +251,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetRealInputDerivatives`: first derivatives of inputs for the next step.
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<(), CallError> {
-        let table = self.table.get();
+        let table = self.table.borrow();
         if !table.description.can_interpolate_inputs {
             return Err("input derivatives are not supported (canInterpolateInputs = false)".into());
         }
@@ -312,12 +319,13 @@ impl<M: Model> Instance<M> {
         if !current.is_finite() || (current - time).abs() > tol {
             return Err(format!("currentCommunicationPoint = {current} is not the FMU's time {time}: it must equal the end of the previous step"));
         }
-        let mut inputs_end = std::mem::take(&mut self.spare.inputs_end);
-        inputs_end.clone_from(&self.signals.inputs);
-        if let Some(s) = &self.signals.slopes {
-            for (u, s) in inputs_end.iter_mut().zip(s) {
-                *u += h * s;
-            }
+        // The inputs at the end, in the spare buffer (sized once), swapped in on success.
+        let inputs = &self.signals.inputs;
+        let inputs_end = &mut self.spare.inputs_end;
+        inputs_end.resize(inputs.len(), 0.0);
+        match &self.signals.slopes {
+            Some(slopes) => inputs_end.iter_mut().zip(inputs.iter().zip(slopes)).for_each(|(end, (u, s))| *end = u + h * s),
+            None => inputs_end.copy_from_slice(inputs),
         }
         // One pass without an early exit (it vectorises); the name only on a refusal.
         if !inputs_end.iter().fold(true, |ok, u| ok & u.is_finite()) {
@@ -327,12 +335,9 @@ impl<M: Model> Instance<M> {
             return Err(format!("the step of {h} s would take input {name} beyond the finite numbers along its derivative; the state is unchanged"));
         }
         // Continue from the master's time, so that its clock and ours never drift apart.
-        let step = Step { t0: current, h, inputs: &self.signals.inputs, slopes: self.signals.slopes.as_deref(), inputs_end: &inputs_end };
-        if let Err(e) = self.model.do_step(&step) {
-            self.spare.inputs_end = inputs_end;
-            return Err(e);
-        }
-        self.spare.inputs_end = std::mem::replace(&mut self.signals.inputs, inputs_end);
+        let step = Step { t0: current, h, inputs: &self.signals.inputs, slopes: self.signals.slopes.as_deref(), inputs_end: &self.spare.inputs_end };
+        self.model.do_step(&step)?;
+        std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_end);
         if let Some(slopes) = self.signals.slopes.take() {
             self.spare.slopes = slopes;
         }

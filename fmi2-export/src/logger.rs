@@ -36,6 +36,7 @@ impl Logger {
         configure(&mut self.enabled, on, categories)
     }
 
+    #[inline]
     pub fn enabled(&self, category: Category) -> bool {
         self.enabled[category as usize] && self.callback.is_some()
     }

@@ -114,9 +114,11 @@ pub trait Model: Sized + Send + 'static {
     /// Several values in one call (`fmi2GetReal` of many references, known
     /// and of one type, checked by the shell): `out[i]` for `vrs[i]`, an index
     /// into `variables`. Inputs are left to the shell, which writes them
-    /// afterwards. The default asks [`Model::get`] for each; a model that
+    /// afterwards. `list` numbers the list: the same number as in the
+    /// previous call means the same `vrs` (a model may keep what it worked
+    /// out for them). The default asks [`Model::get`] for each; a model that
     /// computes its outputs together reads them from that once.
-    fn get_many(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+    fn get_many(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], _list: u64, signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             let v = &variables[vr as usize];
             if v.causality != crate::Causality::Input {

@@ -25,6 +25,7 @@ pub enum State {
 }
 
 impl State {
+    #[inline]
     fn bit(self) -> u16 {
         1 << (self as u16)
     }
@@ -98,6 +99,7 @@ pub enum Function {
 
 impl Function {
     /// States in which the function may be called.
+    #[inline]
     fn allowed(self) -> u16 {
         use State::*;
         let me = EventMode.bit() | ContinuousTimeMode.bit();
@@ -127,6 +129,7 @@ impl Function {
         }
     }
 
+    #[inline]
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed() & state.bit() != 0
     }
@@ -135,6 +138,7 @@ impl Function {
     /// two share (instantiated, terminated, error) would otherwise let
     /// `fmi2GetNominalsOfContinuousStates` into Co-Simulation or
     /// `fmi2SetRealInputDerivatives` into Model Exchange.
+    #[inline]
     pub fn serves(self, interface: Interface) -> bool {
         use Function::*;
         match self {

@@ -175,7 +175,17 @@ impl<B: 'static> SharedTable<B> {
     /// A handle for the length of one call, so that variables can be
     /// borrowed while the instance changes.
     pub fn get(&self) -> Arc<Table<B>> {
-        Arc::clone(self.table.as_ref().expect("taken only in drop"))
+        Arc::clone(self.held())
+    }
+
+    /// The table itself, for the hot calls: borrowed from this field alone,
+    /// so the instance's other fields may change meanwhile (no reference count touched).
+    pub fn borrow(&self) -> &Table<B> {
+        self.held()
+    }
+
+    fn held(&self) -> &Arc<Table<B>> {
+        self.table.as_ref().expect("taken only in drop")
     }
 }
 

@@ -17,7 +17,8 @@ use railvehicle::continuous::{ContinuousVehicle, SlotMap, N_SLOTS};
 /// ([`Reads::ELSEWHERE`]: asked of [`VehicleInstance::value`]).
 #[derive(Default)]
 struct Reads {
-    vrs: Vec<u32>,
+    /// The shell's number of the list (`Model::get_many`).
+    list: Option<u64>,
     places: Vec<u16>,
     any_output: bool,
     /// Every one in the array: the values are copied from it, nothing else asked.
@@ -27,11 +28,10 @@ struct Reads {
 impl Reads {
     const ELSEWHERE: u16 = u16::MAX;
 
-    /// Made for `vrs` unless it is the list of last time.
-    fn update(&mut self, vrs: &[u32], slots: &[Option<u16>]) {
-        if self.vrs.as_slice() != vrs {
-            self.vrs.clear();
-            self.vrs.extend_from_slice(vrs);
+    /// Made for `vrs`, list number `list`, unless it is the list of last time.
+    fn update(&mut self, list: u64, vrs: &[u32], slots: &[Option<u16>]) {
+        if self.list != Some(list) {
+            self.list = Some(list);
             self.places.clear();
             self.places.extend(vrs.iter().map(|&vr| slots.get(vr as usize).copied().flatten().unwrap_or(Reads::ELSEWHERE)));
             self.any_output = self.places.iter().any(|&k| k != Reads::ELSEWHERE);
@@ -386,8 +386,8 @@ impl Model for VehicleInstance {
     }
 
     /// The outputs from their array, computed once for the call.
-    fn get_many(&mut self, variables: &[Variable<Binding>], vrs: &[u32], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
-        self.reads.update(vrs, &self.slots);
+    fn get_many(&mut self, variables: &[Variable<Binding>], vrs: &[u32], list: u64, signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+        self.reads.update(list, vrs, &self.slots);
         if self.reads.any_output {
             self.outputs(&signals.inputs, signals.time);
         }

@@ -64,6 +64,7 @@ impl Plan {
         slave.get_outputs(&mut row).map_err(fail(self.start))?;
         rec.push(self.start, &row);
         let report_every = (self.steps / 200).max(1);
+        let mut until_report = report_every;
         for k in 0..self.steps {
             let t = self.time(k);
             if k > 0 {
@@ -73,8 +74,10 @@ impl Plan {
             let t1 = self.time(k + 1);
             slave.get_outputs(&mut row).map_err(fail(t1))?;
             rec.push(t1, &row);
-            if (k + 1) % report_every == 0 {
+            until_report -= 1;
+            if until_report == 0 {
                 progress(k + 1);
+                until_report = report_every;
             }
         }
         progress(self.steps);

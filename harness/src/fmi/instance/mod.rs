@@ -204,19 +204,23 @@ impl Instance {
         self.capture.as_ref().map(Capture::take).unwrap_or_default()
     }
 
+    #[inline]
     fn functions(&self) -> &Functions {
         &self.shared.binding.functions
     }
 
+    #[inline]
     fn c(&self) -> fmi2Component {
         self.component.as_ptr()
     }
 
+    #[inline]
     fn mark(&self) -> u64 {
         self.capture.as_ref().map_or(0, Capture::mark)
     }
 
     /// Refuses every call once an instance of the FMU returned `fmi2Fatal`.
+    #[inline]
     fn alive(&self) -> FmiResult<()> {
         if self.phase == Phase::Fatal || self.shared.fatal.load(Ordering::Relaxed) {
             return Err(FmiError::Poisoned {
@@ -227,6 +231,7 @@ impl Instance {
     }
 
     /// Refuses the call unless the phase allows it and no instance of the FMU is fatal.
+    #[inline]
     fn guard(&self, function: &'static str, allowed: PhaseSet) -> FmiResult<()> {
         self.alive()?;
         if !allowed.contains(self.phase) {
@@ -299,6 +304,7 @@ impl Instance {
     }
 
     /// The selection is from this FMU, of the function's type, and as long as the values.
+    #[inline]
     fn check_selection(
         &self,
         selection: &Selection,
@@ -327,6 +333,7 @@ impl Instance {
         Ok(())
     }
 
+    #[inline]
     fn check_set(
         &self,
         selection: &Selection,
@@ -356,6 +363,7 @@ impl Instance {
         })
     }
 
+    #[inline]
     fn check_get(
         &self,
         selection: &Selection,
