@@ -154,38 +154,41 @@ impl<M: Model> Instance<M> {
 
     /// Sets values of one type, all or none.
     pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
-        let table = self.table.borrow();
         // The master's every step: finite inputs only, checked in one pass
         // with nothing allocated. Anything else (or a refusal, for its
-        // message) takes the general path below, which checks from the start.
+        // message) takes the general path, which checks from the start.
+        let table = self.table.borrow();
         let inputs_only = ty == Type::Real && vrs.iter().zip(values).fold(true, |ok, (&vr, &value)| ok & (table.input_slot_of(vr).is_some() & value.is_finite()));
         if inputs_only {
-            self.spare.inputs_before.clone_from(&self.signals.inputs);
-            for (&vr, &value) in vrs.iter().zip(values) {
-                if let Some(slot) = table.input_slot_of(vr) {
-                    self.signals.inputs[slot] = value;
-                }
-            }
-            if let Err(e) = self.model.set_inputs(table.variables(), vrs, values, &self.signals) {
-                std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_before);
-                return Err(e);
-            }
-            return Ok(());
+            return self.write_inputs(vrs, values, |model, variables, signals| model.set_inputs(variables, vrs, values, signals));
         }
+        self.set_any(ty, vrs, values)
+    }
+
+    /// [`Instance::set`] of anything: every value checked, then the model told of them all.
+    #[cold]
+    fn set_any(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
+        let table = self.table.get();
         let mut changes = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = table.variable(vr, ty)?;
             self.check_set(v, value)?;
             changes.push((v, value));
         }
-        // The inputs as they will be, in place; put back if the model refuses.
+        self.write_inputs(vrs, values, |model, _, signals| model.set(&changes, signals))
+    }
+
+    /// Writes the inputs among `vrs` (checked) into the signals, then `tell`s
+    /// the model; puts them back if it refuses.
+    fn write_inputs(&mut self, vrs: &[u32], values: &[f64], tell: impl FnOnce(&mut M, &[Variable<M::Binding>], &Signals) -> Result<(), CallError>) -> Result<(), CallError> {
+        let table = self.table.borrow();
         self.spare.inputs_before.clone_from(&self.signals.inputs);
-        for (v, value) in &changes {
-            if let Some(slot) = table.input_slot(v) {
-                self.signals.inputs[slot] = *value;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if let Some(slot) = table.input_slot_of(vr) {
+                self.signals.inputs[slot] = value;
             }
         }
-        if let Err(e) = self.model.set(&changes, &self.signals) {
+        if let Err(e) = tell(&mut self.model, table.variables(), &self.signals) {
             std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_before);
             return Err(e);
         }
@@ -220,12 +223,18 @@ impl<M: Model> Instance<M> {
         vrs.iter().map(|&vr| self.model.get_string(table.variable(vr, Type::String)?)).collect()
     }
 
+    /// Whether `vrs` of type `ty` is the list the last [`Instance::get`]
+    /// checked and found good (another edition's shell skips its own checks then).
+    pub fn is_checked_get(&self, ty: Type, vrs: &[u32]) -> bool {
+        self.spare.checked_get.ty == Some(ty) && self.spare.checked_get.vrs.as_slice() == vrs
+    }
+
     /// Gets values of one type; every reference is checked before any value is written.
     pub fn get(&mut self, ty: Type, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
         let table = self.table.borrow();
         let variables = table.variables();
-        let checked = &mut self.spare.checked_get;
-        if checked.ty != Some(ty) || checked.vrs.as_slice() != vrs {
+        if !self.is_checked_get(ty, vrs) {
+            let checked = &mut self.spare.checked_get;
             if !table.all_of_type(vrs, ty) {
                 for &vr in vrs {
                     table.variable(vr, ty)?;
@@ -238,6 +247,7 @@ impl<M: Model> Instance<M> {
             checked.number += 1;
         }
         // The model's values in one call, then the inputs the shell keeps.
+        let checked = &self.spare.checked_get;
         self.model.get_many(variables, vrs, checked.number, &self.signals, values)?;
         if checked.has_inputs {
             for (&vr, out) in vrs.iter().zip(values.iter_mut()) {

@@ -271,6 +271,10 @@ pub fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
 
 /// Float64 values, `time` included; every reference is checked before any value is written.
 fn get_reals<M: Model>(comp: &mut Component<M>, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+    // The master's every step: the list the last get checked (it holds no `time`).
+    if comp.instance.is_checked_get(Type::Real, vrs) {
+        return comp.instance.get(Type::Real, vrs, out);
+    }
     let table = comp.instance.table();
     if !vrs.contains(&comp.time_vr) {
         if !table.all_of_type(vrs, Type::Real) {

@@ -151,6 +151,12 @@ impl VehicleInstance {
         if ay_rms.is_finite() && self.sim.vehicle().outputs_surely_finite(&self.sim.state().x, &effective) {
             return None;
         }
+        self.first_non_finite_computed(inputs, time)
+    }
+
+    /// [`Self::first_non_finite`] when the bounds do not decide: from the outputs themselves.
+    #[cold]
+    fn first_non_finite_computed(&mut self, inputs: &[f64], time: f64) -> Option<(String, f64)> {
         // Next cheapest: a finite sum of every output and input means each is finite.
         let sum = self.outputs(inputs, time).iter().sum::<f64>() + inputs.iter().sum::<f64>();
         if sum.is_finite() {
