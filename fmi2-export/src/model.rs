@@ -62,6 +62,11 @@ impl Signals {
     }
 }
 
+/// The changes [`Model::set`] takes for `vrs[i]` = `values[i]` (checked references).
+pub fn changes<'a, B>(variables: &'a [Variable<B>], vrs: &[u32], values: &[f64]) -> Vec<(&'a Variable<B>, f64)> {
+    vrs.iter().zip(values).map(|(&vr, &value)| (&variables[vr as usize], value)).collect()
+}
+
 /// One `fmi2DoStep` from `t0` to `t0 + h`: the inputs are
 /// `inputs + (t − t0) · slopes` (FOH) or held (ZOH, `slopes = None`).
 pub struct Step<'a> {
@@ -138,8 +143,7 @@ pub trait Model: Sized + Send + 'static {
     /// holds them already. Same contract and messages; the default lists the
     /// changes for [`Model::set`], a model may answer without that list.
     fn set_inputs(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], values: &[f64], signals: &Signals) -> Result<(), CallError> {
-        let changes: Vec<(&Variable<Self::Binding>, f64)> = vrs.iter().zip(values).map(|(&vr, &value)| (&variables[vr as usize], value)).collect();
-        self.set(&changes, signals)
+        self.set(&changes(variables, vrs, values), signals)
     }
 
     /// The value of a String parameter (only called for String variables;

@@ -242,3 +242,44 @@ fn warnings_from_the_model_reach_the_logger_and_the_status() {
     // SAFETY: freed once.
     unsafe { fmi2FreeInstance(c) };
 }
+
+/// The calls of every step take fast paths for the usual values; whatever
+/// those do not take (a refusal, a parameter among the inputs) is refused or
+/// set with the same message and effect as before.
+#[test]
+fn every_step_calls_refuse_by_name_and_set_in_order() {
+    let cb = callbacks();
+    let refused = |call: &dyn Fn(fmi2Component) -> fmi2Status, message: &str| {
+        let c = running(&cb);
+        assert_eq!(call(c), fmi2Status_fmi2Error, "{message}");
+        assert!(messages_containing(message) > 0, "no message {message:?}");
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(c) };
+    };
+    // SAFETY (every closure): the arrays hold the announced number of elements.
+    refused(&|c| unsafe { fmi2SetReal(c, [0, 0].as_ptr(), 2, [1.0, f64::NAN].as_ptr()) }, "fmi2SetReal: variable u = NaN is not allowed: inputs must be finite");
+    refused(&|c| unsafe { fmi2SetReal(c, [0, 1].as_ptr(), 2, [1.0, 3.0].as_ptr()) }, "fmi2SetReal: variable gain is a fixed parameter: it cannot be set after initialisation");
+    refused(&|c| unsafe { fmi2SetReal(c, &99, 1, &1.0) }, "fmi2SetReal: value reference 99 is unknown");
+    refused(&|c| unsafe { fmi2SetRealInputDerivatives(c, &3, 1, &1, &1.0) }, "variable y is not an input: only inputs take derivatives");
+    refused(&|c| unsafe { fmi2SetRealInputDerivatives(c, &0, 1, &2, &1.0) }, "derivative order 2 for u is not supported");
+    refused(&|c| unsafe { fmi2SetRealInputDerivatives(c, &0, 1, &1, &f64::INFINITY) }, "derivative of u = inf is not allowed: it must be finite");
+    refused(&|c| unsafe { fmi2SetRealInputDerivatives(c, &2, 1, &1, &1.0) }, "variable panicOnStep (value reference 2) is of type Boolean, not Real");
+
+    let c = running(&cb);
+    // SAFETY: two references and values; then the lists of each get.
+    unsafe {
+        assert_eq!(fmi2SetReal(c, [0, 0].as_ptr(), 2, [1.0, 2.5].as_ptr()), fmi2Status_fmi2OK, "the later value of a repeated reference wins");
+        let mut out = [0.0; 2];
+        assert_eq!(fmi2GetReal(c, [3, 0].as_ptr(), 2, out.as_mut_ptr()), fmi2Status_fmi2OK);
+        assert_eq!(out, [5.0, 2.5]);
+        // Another list right after (the shell keeps the last one checked): read afresh.
+        assert_eq!(fmi2GetReal(c, [0, 1, 3].as_ptr(), 3, [0.0; 3].as_mut_ptr()), fmi2Status_fmi2OK);
+        let mut three = [0.0; 3];
+        assert_eq!(fmi2GetReal(c, [1, 3, 0].as_ptr(), 3, three.as_mut_ptr()), fmi2Status_fmi2OK);
+        assert_eq!(three, [2.0, 5.0, 2.5]);
+        assert_eq!(fmi2GetReal(c, [3, 2].as_ptr(), 2, out.as_mut_ptr()), fmi2Status_fmi2Error, "a Boolean in a Real list");
+    }
+    assert!(messages_containing("fmi2GetReal: variable panicOnStep (value reference 2) is of type Boolean, not Real") > 0);
+    // SAFETY: freed once.
+    unsafe { fmi2FreeInstance(c) };
+}

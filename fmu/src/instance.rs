@@ -487,8 +487,7 @@ impl Model for VehicleInstance {
         if vrs.iter().all(|&vr| matches!(variables[vr as usize].binding, Binding::Input(_))) {
             return self.inputs_changed(signals, || vrs.iter().zip(values).map(|(&vr, &value)| (variables[vr as usize].name.as_str(), value)).collect());
         }
-        let changes: Vec<(&Variable<Binding>, f64)> = vrs.iter().zip(values).map(|(&vr, &value)| (&variables[vr as usize], value)).collect();
-        self.set(&changes, signals)
+        self.set(&fmi2_export::model::changes(variables, vrs, values), signals)
     }
 
     /// Starts the run from rest; warns if the vehicle is unstable at `V`.
