@@ -62,6 +62,11 @@ impl Signals {
     }
 }
 
+/// The changes [`Model::set`] takes for `vrs[i]` = `values[i]` (checked references).
+pub fn changes<'a, B>(variables: &'a [Variable<B>], vrs: &[u32], values: &[f64]) -> Vec<(&'a Variable<B>, f64)> {
+    vrs.iter().zip(values).map(|(&vr, &value)| (&variables[vr as usize], value)).collect()
+}
+
 /// One `fmi2DoStep` from `t0` to `t0 + h`: the inputs are
 /// `inputs + (t − t0) · slopes` (FOH) or held (ZOH, `slopes = None`).
 pub struct Step<'a> {
@@ -114,9 +119,11 @@ pub trait Model: Sized + Send + 'static {
     /// Several values in one call (`fmi2GetReal` of many references, known
     /// and of one type, checked by the shell): `out[i]` for `vrs[i]`, an index
     /// into `variables`. Inputs are left to the shell, which writes them
-    /// afterwards. The default asks [`Model::get`] for each; a model that
+    /// afterwards. `list` numbers the list: the same number as in the
+    /// previous call means the same `vrs` (a model may keep what it worked
+    /// out for them). The default asks [`Model::get`] for each; a model that
     /// computes its outputs together reads them from that once.
-    fn get_many(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
+    fn get_many(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], _list: u64, signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             let v = &variables[vr as usize];
             if v.causality != crate::Causality::Input {
@@ -130,6 +137,14 @@ pub trait Model: Sized + Send + 'static {
     /// state, range, finite inputs), all together; `signals` holds the inputs
     /// as they will be if this succeeds.
     fn set(&mut self, changes: &[(&Variable<Self::Binding>, f64)], signals: &Signals) -> Result<(), CallError>;
+
+    /// [`Model::set`] when every change is an input (`vrs[i]` takes
+    /// `values[i]`, all checked), the master's call of every step; `signals`
+    /// holds them already. Same contract and messages; the default lists the
+    /// changes for [`Model::set`], a model may answer without that list.
+    fn set_inputs(&mut self, variables: &[Variable<Self::Binding>], vrs: &[u32], values: &[f64], signals: &Signals) -> Result<(), CallError> {
+        self.set(&changes(variables, vrs, values), signals)
+    }
 
     /// The value of a String parameter (only called for String variables;
     /// the default serves models that have none).
