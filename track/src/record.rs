@@ -112,9 +112,16 @@ impl TrackRecord {
     /// ([`TrackRecord::is_periodic`]), where the rear wheelset then sees
     /// exactly the front's track delayed, from the first step.
     pub fn lateral_at_wrapped(&self, x: f64) -> f64 {
+        self.lateral_at(self.wrap(x))
+    }
+
+    /// `x` moved into the first period, `first + (x − first) mod (last − first)`;
+    /// within it the remainder is `x − first` itself, exactly, so the call to
+    /// `fmod` (a tenth of a signal's cost per step) is skipped there.
+    fn wrap(&self, x: f64) -> f64 {
         let (first, last) = self.span();
-        let wrapped = first + (x - first).rem_euclid(last - first);
-        self.lateral_at(wrapped)
+        let (offset, period) = (x - first, last - first);
+        first + if (0.0..period).contains(&offset) { offset } else { offset.rem_euclid(period) }
     }
 
     /// The slope `d lateral / d x` at `x` [1]: the segment's from `x` on
@@ -135,8 +142,7 @@ impl TrackRecord {
 
     /// [`TrackRecord::lateral_slope_at`] with the record repeated end to end.
     pub fn lateral_slope_at_wrapped(&self, x: f64) -> f64 {
-        let (first, last) = self.span();
-        self.lateral_slope_at(first + (x - first).rem_euclid(last - first))
+        self.lateral_slope_at(self.wrap(x))
     }
 
     /// Index `i` with `d[i] ≤ x < d[i+1]`, for `d[0] < x < d[n-1]`.
@@ -768,6 +774,19 @@ impl std::error::Error for RecordError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The remainder skipped inside the first period: the same bits as with it, everywhere.
+    #[test]
+    fn wrapping_is_the_euclidean_remainder_bit_for_bit() {
+        let r = TrackRecord::new(vec![0.1, 0.35, 1.7], vec![0.0, 2.0, 6.0]).unwrap();
+        let (first, last) = r.span();
+        let mut xs = vec![first, last, -0.0, 0.0, f64::INFINITY, -f64::INFINITY, f64::NAN, first.next_down(), last.next_down(), last.next_up()];
+        xs.extend((-4000..4000).map(|k| k as f64 * 7.3e-4 + 0.1));
+        for x in xs {
+            let expected = first + (x - first).rem_euclid(last - first);
+            assert_eq!(r.wrap(x).to_bits(), expected.to_bits(), "x = {x}");
+        }
+    }
 
     #[test]
     fn interpolation_is_linear_and_holds_the_ends() {
