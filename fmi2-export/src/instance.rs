@@ -29,9 +29,19 @@ struct Spare {
     inputs_before: Vec<f64>,
     inputs_end: Vec<f64>,
     slopes: Vec<f64>,
-    /// The references of the last `get` that passed the checks, its type and
-    /// whether it holds an input: a master reads the same list every step.
-    checked_get: Option<(Type, Vec<u32>, bool)>,
+    /// The references of the last `get` that passed the checks: a master
+    /// reads the same list every step.
+    checked_get: CheckedList,
+}
+
+/// A list of references that passed the checks of one type.
+#[derive(Default)]
+struct CheckedList {
+    ty: Option<Type>,
+    vrs: Vec<u32>,
+    has_inputs: bool,
+    /// Changes with the list: the model's [`Model::get_many`] knows its list by it.
+    number: u64,
 }
 
 /// Relative tolerance for `currentCommunicationPoint` against the FMU's time.
@@ -144,6 +154,20 @@ impl<M: Model> Instance<M> {
 
     /// Sets values of one type, all or none.
     pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
+        // The master's every step: finite inputs only, checked in one pass
+        // with nothing allocated. Anything else (or a refusal, for its
+        // message) takes the general path, which checks from the start.
+        let table = self.table.borrow();
+        let inputs_only = ty == Type::Real && vrs.iter().zip(values).fold(true, |ok, (&vr, &value)| ok & (table.input_slot_of(vr).is_some() & value.is_finite()));
+        if inputs_only {
+            return self.write_inputs(vrs, values, |model, variables, signals| model.set_inputs(variables, vrs, values, signals));
+        }
+        self.set_any(ty, vrs, values)
+    }
+
+    /// [`Instance::set`] of anything: every value checked, then the model told of them all.
+    #[cold]
+    fn set_any(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
         let table = self.table.get();
         let mut changes = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
@@ -151,14 +175,20 @@ impl<M: Model> Instance<M> {
             self.check_set(v, value)?;
             changes.push((v, value));
         }
-        // The inputs as they will be, in place; put back if the model refuses.
+        self.write_inputs(vrs, values, |model, _, signals| model.set(&changes, signals))
+    }
+
+    /// Writes the inputs among `vrs` (checked) into the signals, then `tell`s
+    /// the model; puts them back if it refuses.
+    fn write_inputs(&mut self, vrs: &[u32], values: &[f64], tell: impl FnOnce(&mut M, &[Variable<M::Binding>], &Signals) -> Result<(), CallError>) -> Result<(), CallError> {
+        let table = self.table.borrow();
         self.spare.inputs_before.clone_from(&self.signals.inputs);
-        for (v, value) in &changes {
-            if let Some(slot) = table.input_slot(v) {
-                self.signals.inputs[slot] = *value;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if let Some(slot) = table.input_slot_of(vr) {
+                self.signals.inputs[slot] = value;
             }
         }
-        if let Err(e) = self.model.set(&changes, &self.signals) {
+        if let Err(e) = tell(&mut self.model, table.variables(), &self.signals) {
             std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_before);
             return Err(e);
         }
@@ -193,29 +223,33 @@ impl<M: Model> Instance<M> {
         vrs.iter().map(|&vr| self.model.get_string(table.variable(vr, Type::String)?)).collect()
     }
 
+    /// Whether `vrs` of type `ty` is the list the last [`Instance::get`]
+    /// checked and found good (another edition's shell skips its own checks then).
+    pub fn is_checked_get(&self, ty: Type, vrs: &[u32]) -> bool {
+        self.spare.checked_get.ty == Some(ty) && self.spare.checked_get.vrs.as_slice() == vrs
+    }
+
     /// Gets values of one type; every reference is checked before any value is written.
     pub fn get(&mut self, ty: Type, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
-        let table = self.table.get();
+        let table = self.table.borrow();
         let variables = table.variables();
-        let has_inputs = match &self.spare.checked_get {
-            Some((t, last, has_inputs)) if *t == ty && last.as_slice() == vrs => *has_inputs,
-            _ => {
-                if !table.all_of_type(vrs, ty) {
-                    for &vr in vrs {
-                        table.variable(vr, ty)?;
-                    }
+        if !self.is_checked_get(ty, vrs) {
+            let checked = &mut self.spare.checked_get;
+            if !table.all_of_type(vrs, ty) {
+                for &vr in vrs {
+                    table.variable(vr, ty)?;
                 }
-                let has_inputs = vrs.iter().any(|&vr| table.input_slot(&variables[vr as usize]).is_some());
-                let mut last = self.spare.checked_get.take().map(|(_, v, _)| v).unwrap_or_default();
-                last.clear();
-                last.extend_from_slice(vrs);
-                self.spare.checked_get = Some((ty, last, has_inputs));
-                has_inputs
             }
-        };
+            checked.has_inputs = vrs.iter().any(|&vr| table.input_slot_of(vr).is_some());
+            checked.ty = Some(ty);
+            checked.vrs.clear();
+            checked.vrs.extend_from_slice(vrs);
+            checked.number += 1;
+        }
         // The model's values in one call, then the inputs the shell keeps.
-        self.model.get_many(variables, vrs, &self.signals, values)?;
-        if has_inputs {
+        let checked = &self.spare.checked_get;
+        self.model.get_many(variables, vrs, checked.number, &self.signals, values)?;
+        if checked.has_inputs {
             for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
                 if let Some(slot) = table.input_slot(&variables[vr as usize]) {
                     *out = self.signals.inputs[slot];
@@ -227,21 +261,25 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetRealInputDerivatives`: first derivatives of inputs for the next step.
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<(), CallError> {
-        let table = self.table.get();
+        let table = self.table.borrow();
         if !table.description.can_interpolate_inputs {
             return Err("input derivatives are not supported (canInterpolateInputs = false)".into());
         }
-        // Checked completely first, then written in place.
-        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let v = table.variable(vr, Type::Real)?;
-            if table.input_slot(v).is_none() {
-                return Err(format!("variable {} is not an input: only inputs take derivatives", v.name));
-            };
-            if order != 1 {
-                return Err(format!("derivative order {order} for {} is not supported: only order 1 (maxInputDerivativeOrder)", v.name));
-            }
-            if !value.is_finite() {
-                return Err(format!("derivative of {} = {value} is not allowed: it must be finite", v.name));
+        // Checked completely first (one pass, no early exit: the usual call
+        // passes), then written in place; a refusal is named by the loop below.
+        let valid = vrs.iter().zip(orders).zip(values).fold(true, |ok, ((&vr, &order), &value)| ok & (table.input_slot_of(vr).is_some() & (order == 1) & value.is_finite()));
+        if !valid {
+            for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+                let v = table.variable(vr, Type::Real)?;
+                if table.input_slot(v).is_none() {
+                    return Err(format!("variable {} is not an input: only inputs take derivatives", v.name));
+                };
+                if order != 1 {
+                    return Err(format!("derivative order {order} for {} is not supported: only order 1 (maxInputDerivativeOrder)", v.name));
+                }
+                if !value.is_finite() {
+                    return Err(format!("derivative of {} = {value} is not allowed: it must be finite", v.name));
+                }
             }
         }
         let n = table.n_inputs();
@@ -253,8 +291,9 @@ impl<M: Model> Instance<M> {
             zeros
         });
         for (&vr, &value) in vrs.iter().zip(values) {
-            let slot = table.variable(vr, Type::Real).ok().and_then(|v| table.input_slot(v)).expect("checked above");
-            slopes[slot] = value;
+            if let Some(slot) = table.input_slot_of(vr) {
+                slopes[slot] = value;
+            }
         }
         Ok(())
     }
@@ -290,24 +329,25 @@ impl<M: Model> Instance<M> {
         if !current.is_finite() || (current - time).abs() > tol {
             return Err(format!("currentCommunicationPoint = {current} is not the FMU's time {time}: it must equal the end of the previous step"));
         }
-        let mut inputs_end = std::mem::take(&mut self.spare.inputs_end);
-        inputs_end.clear();
+        // The inputs at the end, in the spare buffer (sized once), swapped in on success.
+        let inputs = &self.signals.inputs;
+        let inputs_end = &mut self.spare.inputs_end;
+        inputs_end.resize(inputs.len(), 0.0);
         match &self.signals.slopes {
-            Some(s) => inputs_end.extend(self.signals.inputs.iter().zip(s).map(|(u, s)| u + h * s)),
-            None => inputs_end.extend_from_slice(&self.signals.inputs),
+            Some(slopes) => inputs_end.iter_mut().zip(inputs.iter().zip(slopes)).for_each(|(end, (u, s))| *end = u + h * s),
+            None => inputs_end.copy_from_slice(inputs),
         }
-        if let Some((i, _)) = inputs_end.iter().enumerate().find(|(_, u)| !u.is_finite()) {
+        // One pass without an early exit (it vectorises); the name only on a refusal.
+        if !inputs_end.iter().fold(true, |ok, u| ok & u.is_finite()) {
+            let i = inputs_end.iter().position(|u| !u.is_finite()).unwrap_or(0);
             let table = self.table.get();
             let name = table.variables().iter().filter(|v| v.causality == Causality::Input).nth(i).map_or("?", |v| v.name.as_str());
             return Err(format!("the step of {h} s would take input {name} beyond the finite numbers along its derivative; the state is unchanged"));
         }
         // Continue from the master's time, so that its clock and ours never drift apart.
-        let step = Step { t0: current, h, inputs: &self.signals.inputs, slopes: self.signals.slopes.as_deref(), inputs_end: &inputs_end };
-        if let Err(e) = self.model.do_step(&step) {
-            self.spare.inputs_end = inputs_end;
-            return Err(e);
-        }
-        self.spare.inputs_end = std::mem::replace(&mut self.signals.inputs, inputs_end);
+        let step = Step { t0: current, h, inputs: &self.signals.inputs, slopes: self.signals.slopes.as_deref(), inputs_end: &self.spare.inputs_end };
+        self.model.do_step(&step)?;
+        std::mem::swap(&mut self.signals.inputs, &mut self.spare.inputs_end);
         if let Some(slopes) = self.signals.slopes.take() {
             self.spare.slopes = slopes;
         }
