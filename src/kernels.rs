@@ -176,7 +176,7 @@ impl Gram {
 fn column_sums<const R: usize>(columns: &[[f64; R]; SLOTS], terms: Terms<'_>) -> [f64; R] {
     let mut acc = [-0.0; R];
     for (j, zj) in terms {
-        for (a, c) in acc.iter_mut().zip(&columns[j as usize % SLOTS]) {
+        for (a, c) in acc.iter_mut().zip(&columns[j % SLOTS]) {
             *a += c * zj;
         }
     }

@@ -110,26 +110,17 @@ impl Simulator {
         }
         let ua = u.as_array();
         let sa = slope.map(|s| s.as_array());
+        // Either way refused, the state untouched, when the new total would not be finite.
         let running = self.state.ay_squared_integral;
         // Without ports the step is exactly the paper's vehicle's, bit for bit.
         let total = if u.ports.is_zero() && slope.is_none_or(|s| s.ports.is_zero()) {
             let d = self.cache.get(&self.vehicle, h).map_err(StepError::TooLong)?;
-            // Refused with the state untouched when the new total would not be finite.
             d.advance_adding(&mut self.state.x, &ua, sa.as_ref(), running)
         } else {
             let (d, ports) = self.cache.get_with_ports(&self.vehicle, h).map_err(StepError::TooLong)?;
             let pa = u.ports.as_array();
             let ps = slope.map(|s| s.ports.as_array());
-            let mut before = [0.0; crate::stepping::MAX_AUGMENTED];
-            let n = self.state.x.len();
-            before[..n].copy_from_slice(&self.state.x);
-            d.advance_with_ports(ports, &mut self.state.x, &ua, sa.as_ref(), &pa, ps.as_ref()).and_then(|integral| {
-                let total = running + integral;
-                if !total.is_finite() {
-                    self.state.x.copy_from_slice(&before[..n]);
-                }
-                total.is_finite().then_some(total)
-            })
+            d.advance_with_ports(ports, &mut self.state.x, &ua, sa.as_ref(), &pa, ps.as_ref(), running)
         }
         .ok_or(StepError::Overflow(h))?;
         self.state.ay_squared_integral = total;

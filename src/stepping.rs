@@ -161,9 +161,10 @@ impl Discretisation {
         Some(total)
     }
 
-    /// [`Discretisation::advance`] with the port inputs `p` (held, or linear
-    /// with `p_slope`) added by superposition; `ports` is this step's [`PortStep`]
-    /// ([`DiscretisationCache::get_with_ports`]).
+    /// [`Discretisation::advance_adding`] with the port inputs `p` (held, or
+    /// linear with `p_slope`) added by superposition; `ports` is this step's
+    /// [`PortStep`] ([`DiscretisationCache::get_with_ports`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn advance_with_ports(
         &self,
         ports: &PortStep,
@@ -172,6 +173,7 @@ impl Discretisation {
         slope: Option<&[f64; NU]>,
         p: &[f64; NP],
         p_slope: Option<&[f64; NP]>,
+        running: f64,
     ) -> Option<f64> {
         let n = self.n;
         if ports.update.len() != n * 2 * NP {
@@ -209,12 +211,13 @@ impl Discretisation {
             *xi = x[i] + dot(&ports.update[i * 2 * NP..(i + 1) * 2 * NP], &zp);
         }
         let integral = track + cross;
-        if !(integral.is_finite() && all_finite(&next[..n])) {
+        let total = running + integral.max(0.0);
+        if !(integral.is_finite() && total.is_finite() && all_finite(&next[..n])) {
             x.copy_from_slice(before);
             return None;
         }
         x.copy_from_slice(&next[..n]);
-        Some(integral.max(0.0))
+        Some(total)
     }
 }
 

@@ -307,12 +307,13 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
     slave.instance.terminate().map_err(classify)?;
     let fmu_warnings: Vec<String> = slave.instance.log_messages().iter().filter(|m| m.level == log::Level::Warn).map(|m| m.text.clone()).collect();
     let mut recording = recording;
+    // Copied out once, for every figure of it below.
     let ay = recording.column("carbody.ay");
     let (assessed, sperling_wz, wall_time) = std::thread::scope(|s| {
         // Sperling's index takes an FFT of the whole record, the longest work
         // after the loop: on another core, beside the rest.
         let sperling = s.spawn(|| ay.as_deref().filter(|a| a.len() > 1).and_then(|a| comfort::sperling_wz(a, 1.0 / step, comfort::Direction::Lateral).ok()));
-        let assessed = if vehicle && speed > 0.0 { Some(add_distance_columns(drive.passage.as_deref(), speed, scenario.offset, &mut recording, step)) } else { None };
+        let assessed = if vehicle && speed > 0.0 { Some(add_distance_columns(drive.passage.as_deref(), speed, scenario.offset, &mut recording, ay.as_deref(), step)) } else { None };
         let wall_time = began.elapsed();
         (assessed, sperling.join().unwrap_or_else(|p| std::panic::resume_unwind(p)), wall_time)
     });
@@ -324,10 +325,10 @@ pub fn run(scenario: &Scenario, fmu: &Fmu, progress: &mut dyn FnMut(usize, usize
             all_warnings.push(w);
         }
     }
-    let figures = Figures { wd_weighted: assessed.as_ref().and_then(|a| a.weighted.as_deref()), sperling_wz };
+    let figures = Figures { ay: ay.as_deref(), wd_weighted: assessed.as_ref().and_then(|a| a.weighted.as_deref()), sperling_wz };
     let mut summary = summarise(scenario, fmu, &recording, &set, step, stop, wall_time, drive.curve_window, derivatives, figures, &all_warnings);
     if let Some(extra) = assessed {
-        extra.into_summary(scenario, &recording, speed, rear_offset, &mut summary);
+        extra.into_summary(scenario, &recording, ay.as_deref(), speed, rear_offset, &mut summary);
     }
     // Whether the results are a steady response at all: the vehicle's stability at its speed.
     match verdict {
@@ -355,7 +356,7 @@ pub fn front_distances(passage: Option<&Passage>, speed: f64, offset: f64, times
 /// Adds `distance` (front wheelset [m]) first; the front inputs
 /// `track1.y`, `track1.curvature`, `track1.cant` after it (a straight record: only
 /// `track1.y`); and `comfort.Cy` (EN 12299 continuous comfort) when `carbody.ay` is recorded.
-fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec: &mut Recording, step: f64) -> Assessed {
+fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec: &mut Recording, ay: Option<&[f64]>, step: f64) -> Assessed {
     // The passage's own numbers, so the columns are the inputs to the bit.
     let distance = front_distances(passage, speed, offset, &rec.time);
     let mut columns = vec![NewColumn::new(0, "distance", "m", distance.clone())];
@@ -374,8 +375,8 @@ fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec:
     }
     let sample_rate = 1.0 / step;
     let (mut weighted, mut cy) = (None, None);
-    if let (Some(j), Some(ay)) = (rec.index("carbody.ay"), rec.column("carbody.ay")) {
-        if let Ok((w, c)) = comfort::en12299::weighted_and_continuous(&ay, sample_rate) {
+    if let (Some(j), Some(ay)) = (rec.index("carbody.ay"), ay) {
+        if let Ok((w, c)) = comfort::en12299::weighted_and_continuous(ay, sample_rate) {
             columns.push(NewColumn::new(j + 1, "comfort.Cy", "m/s2", c.clone()));
             (weighted, cy) = (Some(w), Some(c));
         }
@@ -386,7 +387,7 @@ fn add_distance_columns(passage: Option<&Passage>, speed: f64, offset: f64, rec:
 
 impl Assessed {
     /// J5 and EN 12299 over the assessment window, and a line's sections.
-    fn into_summary(self, scenario: &Scenario, rec: &Recording, speed: f64, rear_offset: f64, summary: &mut serde_json::Value) {
+    fn into_summary(self, scenario: &Scenario, rec: &Recording, ay: Option<&[f64]>, speed: f64, rear_offset: f64, summary: &mut serde_json::Value) {
         let line = match &scenario.track {
             Some(Track::Line { line, .. }) => Some(line),
             _ => None,
@@ -395,9 +396,9 @@ impl Assessed {
         let from = scenario.assess.map(|a| a.from).or_else(|| line.and_then(|l| l.irregularity()).map(|i| i.fade_in())).unwrap_or(0.0);
         let to = scenario.assess.and_then(|a| a.to).unwrap_or(f64::INFINITY);
         let results = &mut summary["results"];
-        if let (Some(ay), Some(w), Some(cy)) = (rec.column("carbody.ay"), &self.weighted, &self.cy) {
+        if let (Some(ay), Some(w), Some(cy)) = (ay, &self.weighted, &self.cy) {
             let (a, b) = assess::window(&self.distance, from, to);
-            let over = assess::comfort_over(&ay, w, cy, self.sample_rate, a, b);
+            let over = assess::comfort_over(ay, w, cy, self.sample_rate, a, b);
             let assessed = scenario.assess.is_some() || line.is_some();
             if assessed {
                 // J5 of the assessed stretch replaces the whole run's.
@@ -420,6 +421,8 @@ impl Assessed {
 
 /// Comfort figures of `carbody.ay` computed before [`summarise`].
 struct Figures<'a> {
+    /// `carbody.ay`, if recorded.
+    ay: Option<&'a [f64]>,
     /// The series through EN 12299's Wd filter from rest, if already filtered.
     wd_weighted: Option<&'a [f64]>,
     /// Sperling's lateral `W_z` of the whole record, when it has one.
@@ -450,13 +453,13 @@ fn summarise(
         }))
         .collect();
     let mut results = serde_json::Map::new();
-    if let Some(ay) = rec.column("carbody.ay") {
+    if let Some(ay) = figures.ay {
         let dt = step;
-        results.insert("J5".into(), json!(rec.last("carbody.ayRms").unwrap_or_else(|| rms(&ay))));
+        results.insert("J5".into(), json!(rec.last("carbody.ayRms").unwrap_or_else(|| rms(ay))));
         if ay.len() > 1 {
             results.insert("ayRmsSampled".into(), json!(rms(&ay[1..])));
             // The same filter from rest either way (comfort::wd_rms), so the same bits.
-            let wd = figures.wd_weighted.map_or_else(|| comfort::wd_rms(&ay, 1.0 / dt), |w| Ok(rms(w)));
+            let wd = figures.wd_weighted.map_or_else(|| comfort::wd_rms(ay, 1.0 / dt), |w| Ok(rms(w)));
             if let Ok(wd) = wd {
                 results.insert("ayWdRms".into(), json!(wd));
             }
