@@ -62,17 +62,24 @@ pub unsafe fn get<M: Model>(instance: &Instance<M>, slot: *mut Slot) -> Result<(
 pub unsafe fn set<M: Model>(instance: &mut Instance<M>, state: Slot) -> Result<(), String> {
     // SAFETY: per the contract.
     let snapshot = unsafe { snapshot::<M>(state) }?;
-    // A state of the other interface's own modes has no meaning here.
-    if let Some(theirs) = snapshot.state.interface().filter(|&i| i != instance.interface) {
-        return Err(format!(
+    restorable(instance, snapshot)?;
+    instance.restore(snapshot);
+    Ok(())
+}
+
+/// Refuses a state of the other interface's own modes: it has no meaning in
+/// `instance`. Deserialising refuses it too, so that a state the FMU accepts
+/// is one it can set.
+fn restorable<M: Model>(instance: &Instance<M>, snapshot: &Snapshot<M>) -> Result<(), String> {
+    match snapshot.state.interface().filter(|&i| i != instance.interface) {
+        Some(theirs) => Err(format!(
             "FMUstate was taken in state {} of {}: it cannot be restored into this instance of {}",
             snapshot.state,
             theirs.name(),
             instance.interface.name()
-        ));
+        )),
+        None => Ok(()),
     }
-    instance.restore(snapshot);
-    Ok(())
 }
 
 /// `FreeFMUstate`: frees the state in the slot and empties the slot; NULL is a no-op.
@@ -130,6 +137,7 @@ pub unsafe fn deserialize<M: Model>(instance: &Instance<M>, bytes: *const u8, si
     }
     // SAFETY: `bytes` holds `size` bytes.
     let snapshot = instance.deserialize(unsafe { input_slice(bytes, size, "serializedState") }?)?;
+    restorable(instance, &snapshot)?;
     // SAFETY: the host's valid slot.
     unsafe { store(slot, snapshot) };
     Ok(())

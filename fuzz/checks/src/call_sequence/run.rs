@@ -663,9 +663,7 @@ impl Run {
         let saved = &live.states[usize::from(k)];
         let p = if null_state { ptr::null_mut() } else { saved.ptr };
         let capture = if p.is_null() { None } else { saved.capture.clone() };
-        // A state of the other interface's state machine (event mode into Co-Simulation,
-        // stepComplete into Model Exchange) has no meaning here: refused.
-        let foreign = capture.as_ref().is_some_and(|c| c.st.model_exchange().is_some_and(|me| me != live.me));
+        let foreign = foreign(capture.as_ref(), live.me);
         let o = self.call(slot, F::FmuState, "fmi2SetFMUstate", Expect::ok_if(!p.is_null() && !foreign), capture.as_ref().map(|c| c.st), |i| {
             // SAFETY: NULL (refused) or a state this FMU made and has not freed.
             unsafe { (i.api.set_fmu_state)(i.c, p) }
@@ -761,6 +759,8 @@ impl Run {
             Source::Empty => (Some(Vec::new()), Expect::Error, None),
         };
         let Some(live) = self.live(slot) else { return };
+        // Refused as fmi2SetFMUstate would refuse it, so that an accepted state can be set.
+        let expect = if expect == Expect::Ok && foreign(capture.as_ref(), live.me) { Expect::Error } else { expect };
         let old = live.states[usize::from(k)].ptr;
         let mut p = old;
         let Some(o) = self.call(slot, F::FmuState, "fmi2DeSerializeFMUstate", expect, None, |i| {
@@ -785,6 +785,13 @@ impl Run {
             assert_eq!(p, old, "a refused fmi2DeSerializeFMUstate changed the host's slot");
         }
     }
+}
+
+/// Whether a state taken as `capture` belongs to the other interface's state
+/// machine (event mode into Co-Simulation, stepComplete into Model Exchange):
+/// it has no meaning in an instance of this one, and is refused.
+fn foreign(capture: Option<&Capture>, me: bool) -> bool {
+    capture.is_some_and(|c| c.st.model_exchange().is_some_and(|theirs| theirs != me))
 }
 
 /// A valid call that was refused names one of `reasons` in its error message,
