@@ -7,6 +7,8 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use super::HugePageVec;
+
 /// A column for [`Recording::insert_columns`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewColumn {
@@ -30,14 +32,15 @@ pub struct Recording {
     /// SI unit of each name (`""` for dimensionless).
     pub units: Vec<String>,
     pub time: Vec<f64>,
-    /// Row-major: `names.len()` values per time.
-    pub data: Vec<f64>,
+    /// Row-major: `names.len()` values per time; a long run's tens of
+    /// megabytes on huge pages (see [`HugePageVec`]).
+    pub data: HugePageVec,
 }
 
 impl Recording {
     pub fn new(names: Vec<String>, units: Vec<String>, capacity: usize) -> Recording {
         let width = names.len();
-        Recording { names, units, time: Vec::with_capacity(capacity), data: Vec::with_capacity(capacity * width) }
+        Recording { names, units, time: Vec::with_capacity(capacity), data: HugePageVec::with_capacity(capacity.saturating_mul(width)) }
     }
 
     pub fn width(&self) -> usize {
@@ -241,13 +244,13 @@ mod tests {
         ]);
         assert_eq!(r.names, ["first", "second", "a", "mid", "b", "end"]);
         assert_eq!(r.units, ["m", "rad", "m", "N", "s", ""]);
-        assert_eq!(r.data, [10.0, 20.0, 1.0, 30.0, 2.0, 50.0, 11.0, 21.0, 3.0, 31.0, 4.0, 51.0]);
+        assert_eq!(r.data[..], [10.0, 20.0, 1.0, 30.0, 2.0, 50.0, 11.0, 21.0, 3.0, 31.0, 4.0, 51.0]);
         assert_eq!(r.column("mid"), Some(vec![30.0, 31.0]));
         // Into an empty-width recording: the columns alone.
         let mut e = Recording::new(Vec::new(), Vec::new(), 1);
         e.push(0.0, &[]);
         e.insert_columns(vec![NewColumn::new(0, "x", "m", vec![7.0])]);
-        assert_eq!((e.names.clone(), e.data.clone()), (vec!["x".to_string()], vec![7.0]));
+        assert_eq!((e.names.clone(), e.data.to_vec()), (vec!["x".to_string()], vec![7.0]));
     }
 
     /// In place, against building each row anew.
@@ -272,7 +275,7 @@ mod tests {
             }
         }
         r.insert_columns(ats.iter().zip(&new).enumerate().map(|(k, (&at, v))| NewColumn::new(at, &format!("n{k}"), "", v.clone())).collect());
-        assert_eq!(r.data, expected);
+        assert_eq!(r.data[..], expected[..]);
         assert_eq!(r.names, ["n1", "c0", "c1", "c2", "n0", "n3", "c3", "c4", "n4", "c5", "c6", "n2"]);
     }
 

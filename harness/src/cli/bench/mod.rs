@@ -11,7 +11,7 @@ use std::time::Instant;
 use railvehicle::{Inputs, Parameters, Simulator, Track as ModelTrack};
 
 use crate::fmi::Fmu;
-use crate::run::{RecordSignal, RearDelay, Scenario, Signal, Track, Value};
+use crate::run::{HugePageVec, RecordSignal, RearDelay, Scenario, Signal, Track, Value};
 use crate::track::StandIn;
 
 use super::{default_fmu, Failure};
@@ -82,7 +82,9 @@ fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>, n: usize) -> Re
     let td = sim.vehicle().derived().delay;
     let front = RecordSignal::new(record.clone(), SPEED, 0.0, 0.0);
     let rear = RecordSignal::new(record.clone(), SPEED, 0.0, SPEED * td);
-    let mut kept = Vec::with_capacity((n + 1) * RECORDED);
+    // The harness's own storage for recorded outputs (Recording::data), so
+    // that both loops pay the same for keeping them.
+    let mut kept = HugePageVec::with_capacity((n + 1) * RECORDED);
     let began = Instant::now();
     bare_steps(&mut sim, &front, &rear, n, &mut kept)?;
     let secs = began.elapsed().as_secs_f64();
@@ -92,7 +94,7 @@ fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>, n: usize) -> Re
 
 /// The measured loop of (b); not inlined, so that callgrind can find it.
 #[inline(never)]
-fn bare_steps(sim: &mut Simulator, front: &RecordSignal, rear: &RecordSignal, n: usize, kept: &mut Vec<f64>) -> Result<(), Failure> {
+fn bare_steps(sim: &mut Simulator, front: &RecordSignal, rear: &RecordSignal, n: usize, kept: &mut HugePageVec) -> Result<(), Failure> {
     for k in 0..n {
         let t = k as f64 * STEP;
         let h = (k + 1) as f64 * STEP - t;
@@ -100,16 +102,25 @@ fn bare_steps(sim: &mut Simulator, front: &RecordSignal, rear: &RecordSignal, n:
         let s = Inputs { track: [ModelTrack { y: front.chord_slope(t, h), ..Default::default() }, ModelTrack { y: rear.chord_slope(t, h), ..Default::default() }], ..Default::default() };
         sim.step(STEP, &u, Some(&s)).map_err(|e| Failure::run(e.to_string()))?;
         let o = sim.outputs(&u);
-        // The FMU's 43 outputs, kept as the harness keeps them.
+        // The FMU's 43 outputs, in its order, kept as the harness keeps them:
+        // a row, then the row appended to the recording.
+        let mut row = [0.0; RECORDED];
+        let mut filled = 0;
+        let mut put = |values: &[f64]| {
+            row[filled..filled + values.len()].copy_from_slice(values);
+            filled += values.len();
+        };
         let c = &o.carbody;
-        kept.extend([c.y, c.yaw, c.vy, c.yaw_rate, c.ay, sim.ay_rms(), o.tgamma]);
+        put(&[c.y, c.yaw, c.vy, c.yaw_rate, c.ay, sim.ay_rms(), o.tgamma]);
         for w in &o.wheelsets {
             let m = &w.motion;
-            kept.extend([m.y, m.yaw, m.vy, m.yaw_rate, w.suspension_force, w.suspension_moment]);
+            put(&[m.y, m.yaw, m.vy, m.yaw_rate, w.suspension_force, w.suspension_moment]);
             for wheel in [&w.left, &w.right] {
-                kept.extend([wheel.creep_x, wheel.creep_y, wheel.creep_spin, wheel.fx, wheel.fy, wheel.tgamma]);
+                put(&[wheel.creep_x, wheel.creep_y, wheel.creep_spin, wheel.fx, wheel.fy, wheel.tgamma]);
             }
         }
+        debug_assert_eq!(filled, RECORDED);
+        kept.extend_from_slice(&row);
     }
     Ok(())
 }
