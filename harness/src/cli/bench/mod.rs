@@ -95,11 +95,17 @@ fn bare_loop(record: &std::sync::Arc<crate::track::TrackRecord>, n: usize) -> Re
 /// The measured loop of (b); not inlined, so that callgrind can find it.
 #[inline(never)]
 fn bare_steps(sim: &mut Simulator, front: &RecordSignal, rear: &RecordSignal, n: usize, kept: &mut HugePageVec) -> Result<(), Failure> {
+    let lateral = |y: [f64; 2]| Inputs { track: y.map(|y| ModelTrack { y, ..Default::default() }), ..Default::default() };
+    // Each signal evaluated once per communication point, the value at a
+    // step's end kept for the next, as the harness does (Plan::set_inputs):
+    // the same inputs, bit for bit, at the same cost.
+    let mut now = [front.value(0.0), rear.value(0.0)];
     for k in 0..n {
-        let t = k as f64 * STEP;
-        let h = (k + 1) as f64 * STEP - t;
-        let u = Inputs { track: [ModelTrack { y: front.value(t), ..Default::default() }, ModelTrack { y: rear.value(t), ..Default::default() }], ..Default::default() };
-        let s = Inputs { track: [ModelTrack { y: front.chord_slope(t, h), ..Default::default() }, ModelTrack { y: rear.chord_slope(t, h), ..Default::default() }], ..Default::default() };
+        let (t, t1) = (k as f64 * STEP, (k + 1) as f64 * STEP);
+        let next = [front.value(t1), rear.value(t1)];
+        let u = lateral(now);
+        let s = lateral([0, 1].map(|i| (next[i] - now[i]) / (t1 - t)));
+        now = next;
         sim.step(STEP, &u, Some(&s)).map_err(|e| Failure::run(e.to_string()))?;
         let o = sim.outputs(&u);
         // The FMU's 43 outputs, in its order, kept as the harness keeps them:
