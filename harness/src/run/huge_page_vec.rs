@@ -67,20 +67,26 @@ impl HugePageVec {
         *self = grown;
     }
 
-    #[inline]
+    /// Appends `values`; the common case (room left) inlined, as `Vec`'s is.
+    #[inline(always)]
     pub fn extend_from_slice(&mut self, values: &[f64]) {
         match &mut self.storage {
             Storage::Heap(v) if v.len() + values.len() <= v.capacity() => v.extend_from_slice(values),
-            Storage::Mapped { map, len } if *len + values.len() <= map.len() / size_of::<f64>() => {
-                let end = *len + values.len();
-                as_values(map)[*len..end].copy_from_slice(values);
-                *len = end;
+            Storage::Mapped { map, len } if (*len + values.len()) * size_of::<f64>() <= map.len() => {
+                // As bytes: a cast to `u8` needs no alignment check.
+                let at = *len * size_of::<f64>();
+                map[at..at + size_of_val(values)].copy_from_slice(bytemuck::cast_slice(values));
+                *len += values.len();
             }
-            _ => {
-                self.reserve(values.len());
-                self.extend_from_slice(values);
-            }
+            _ => self.grow_and_extend(values),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn grow_and_extend(&mut self, values: &[f64]) {
+        self.reserve(values.len());
+        self.extend_from_slice(values);
     }
 
     /// To `len` values, new ones `value`.

@@ -55,6 +55,8 @@ impl Recording {
         self.time.is_empty()
     }
 
+    /// Inlined into the communication loop, as it was with a `Vec`.
+    #[inline]
     pub fn push(&mut self, t: f64, row: &[f64]) {
         debug_assert_eq!(row.len(), self.width());
         self.time.push(t);
