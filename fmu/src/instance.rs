@@ -50,6 +50,10 @@ pub struct VehicleInstance {
     /// read by value reference through `slots`; valid while `fresh`.
     flat: [f64; FLAT],
     fresh: bool,
+    /// The state and running RMS passed the cheap bound of [`Self::first_non_finite`]
+    /// since the simulator last changed: a set of inputs alone then bounds only
+    /// the inputs (the state's part stands). Cleared with `fresh`.
+    state_bounded: bool,
     /// For each value reference of an output, its place in `flat`.
     slots: Vec<Option<u16>>,
     /// The places of the last list of references read together (a master reads the same every step).
@@ -78,8 +82,10 @@ fn vector(u: &[f64]) -> [f64; N_INPUTS] {
 }
 
 impl VehicleInstance {
+    /// After the simulator changed: outputs and the state's bound are to be worked out again.
     pub(crate) fn invalidate(&mut self) {
         self.fresh = false;
+        self.state_bounded = false;
     }
 
     /// After the parameters changed under it (a restored FMU state of another vehicle).
@@ -118,9 +124,15 @@ impl VehicleInstance {
     /// Only inputs changed (`signals` holds them): no vehicle to rebuild, but
     /// the outputs must stay finite; `changes` lists them for the refusal.
     fn inputs_changed<'a>(&mut self, signals: &Signals, changes: impl FnOnce() -> Vec<(&'a str, f64)>) -> Result<(), CallError> {
-        self.invalidate();
+        // The simulator is as it was: the outputs change, the state's bound stands.
+        self.fresh = false;
+        let inputs_bounded = self.state_bounded && self.sim.vehicle().outputs_surely_finite(&[], &self.effective_inputs(&signals.inputs, signals.time));
+        if inputs_bounded {
+            return Ok(());
+        }
         if let Some((name, value)) = self.first_non_finite_signal(signals) {
-            self.invalidate();
+            // The outputs computed for the refused inputs are not the instance's.
+            self.fresh = false;
             let set: Vec<String> = changes().iter().map(|(v, value)| format!("{v} = {value:e}")).collect();
             return Err(format!("{} would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)", set.join(", ")));
         }
@@ -148,7 +160,9 @@ impl VehicleInstance {
         // of ordinary size (the outputs wait for a get, computed once).
         let ay_rms = self.sim.ay_rms();
         let effective = self.effective_inputs(inputs, time);
+        // Bounds on state and inputs together: passing them bounds the state's part too.
         if ay_rms.is_finite() && self.sim.vehicle().outputs_surely_finite(&self.sim.state().x, &effective) {
+            self.state_bounded = true;
             return None;
         }
         self.first_non_finite_computed(inputs, time)
@@ -380,7 +394,7 @@ impl Model for VehicleInstance {
                 slots[v.value_reference as usize] = Some(q.eval(&numbered).map_or(AY_RMS, |k| k as usize) as u16);
             }
         }
-        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), flat: [0.0; FLAT], fresh: false, slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
+        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), flat: [0.0; FLAT], fresh: false, state_bounded: false, slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
