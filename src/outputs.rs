@@ -135,6 +135,16 @@ impl Outputs {
     }
 }
 
+
+/// The magnitude of state, inputs and coefficients below which
+/// [`Vehicle::outputs_surely_finite`] vouches for finite outputs.
+const SURELY_FINITE_LIMIT: f64 = 1e30;
+
+/// Every entry at most [`SURELY_FINITE_LIMIT`] in magnitude (NaN is not),
+/// without an early exit, so that the comparisons vectorise.
+fn surely_small(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, v| ok & (v.abs() <= SURELY_FINITE_LIMIT))
+}
 impl Vehicle {
     /// Outputs at state `x` with inputs `u` (accelerations need both).
     pub fn outputs(&self, x: &[f64], u: &Inputs) -> Outputs {
@@ -193,10 +203,14 @@ impl Vehicle {
     /// ≤ `210 K⁵ Z`, `Tγ` ≤ `24 K⁵ Z²`. With both at most 1e30 that is below
     /// 1e213, rounding included: far from `f64::MAX` (1.8e308).
     pub fn outputs_surely_finite(&self, x: &[f64], u: &Inputs) -> bool {
-        const LIMIT: f64 = 1e30;
-        // Every entry, without an early exit, so that the comparisons vectorise (NaN compares false).
-        let small = |values: &[f64]| values.iter().fold(true, |ok, v| ok & (v.abs() <= LIMIT));
-        self.output_coefficients() <= LIMIT && small(x) & small(&u.as_array()) & small(&u.ports.as_array())
+        self.output_coefficients() <= SURELY_FINITE_LIMIT && surely_small(x) & surely_small(&u.as_array()) & surely_small(&u.ports.as_array())
+    }
+
+    /// [`Vehicle::outputs_surely_finite`] with the inputs as their vector
+    /// ([`Inputs::to_vector`]): the bound reads magnitudes only, so a caller
+    /// that keeps the inputs as a vector needs no [`Inputs`] for it.
+    pub fn outputs_surely_finite_vector(&self, x: &[f64], u: &[f64; crate::N_INPUTS]) -> bool {
+        self.output_coefficients() <= SURELY_FINITE_LIMIT && surely_small(x) & surely_small(u)
     }
 
     /// The largest magnitude (at least 1) among the numbers [`Vehicle::outputs`]
@@ -351,6 +365,26 @@ mod tests {
         let mut nan = x.clone();
         nan[0] = f64::NAN;
         assert!(!vehicle.outputs_surely_finite(&nan, &Inputs::default()));
+    }
+
+    #[test]
+    fn the_bound_on_the_input_vector_is_the_bound_on_the_inputs() {
+        let vehicle = Vehicle::new(&crate::params::Parameters::default());
+        let x = vec![0.0; vehicle.n_states()];
+        let ordinary = Inputs::from_array([0.01, 1e-3, 0.1, 0.01, 1e-3, 0.1]);
+        assert!(vehicle.outputs_surely_finite_vector(&x, &ordinary.to_vector()));
+        // Each entry in turn too large or NaN, the track's and the ports' alike.
+        for k in 0..crate::N_INPUTS {
+            for bad in [1e200, -1e31, f64::NAN, f64::INFINITY] {
+                let mut v = ordinary.to_vector();
+                v[k] = bad;
+                assert!(!vehicle.outputs_surely_finite(&x, &Inputs::from_vector(v)), "{k}: {bad}");
+                assert!(!vehicle.outputs_surely_finite_vector(&x, &v), "{k}: {bad}");
+            }
+        }
+        let mut far = x.clone();
+        far[3] = 1e31;
+        assert!(!vehicle.outputs_surely_finite_vector(&far, &ordinary.to_vector()));
     }
 
     #[test]

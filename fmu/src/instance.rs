@@ -78,6 +78,11 @@ const AY_RMS: usize = Outputs::LEN;
 /// The shell's inputs (table order) as the model's input vector:
 /// `[yt1, κ1, θ1, yt2, κ2, θ2]`, then the ports (`Inputs::to_vector`).
 fn vector(u: &[f64]) -> [f64; N_INPUTS] {
+    *as_vector(u)
+}
+
+/// [`vector`] without the copy.
+fn as_vector(u: &[f64]) -> &[f64; N_INPUTS] {
     u.try_into().expect("the table has the model's inputs, in its order")
 }
 
@@ -126,7 +131,7 @@ impl VehicleInstance {
     fn inputs_changed<'a>(&mut self, signals: &Signals, changes: impl FnOnce() -> Vec<(&'a str, f64)>) -> Result<(), CallError> {
         // The simulator is as it was: the outputs change, the state's bound stands.
         self.fresh = false;
-        let inputs_bounded = self.state_bounded && self.sim.vehicle().outputs_surely_finite(&[], &self.effective_inputs(&signals.inputs, signals.time));
+        let inputs_bounded = self.state_bounded && self.surely_finite_with(&[], &signals.inputs, signals.time);
         if inputs_bounded {
             return Ok(());
         }
@@ -158,14 +163,24 @@ impl VehicleInstance {
     fn first_non_finite(&mut self, inputs: &[f64], time: f64) -> Option<(String, f64)> {
         // The usual answer without computing the outputs: state and inputs
         // of ordinary size (the outputs wait for a get, computed once).
-        let ay_rms = self.sim.ay_rms();
-        let effective = self.effective_inputs(inputs, time);
         // Bounds on state and inputs together: passing them bounds the state's part too.
-        if ay_rms.is_finite() && self.sim.vehicle().outputs_surely_finite(&self.sim.state().x, &effective) {
+        if self.sim.ay_rms().is_finite() && self.surely_finite_with(&self.sim.state().x, inputs, time) {
             self.state_bounded = true;
             return None;
         }
         self.first_non_finite_computed(inputs, time)
+    }
+
+    /// The model's cheap bound for state `x` (empty: its part stands) and the
+    /// shell's `inputs` at `time` as the model sees them; without the delay
+    /// they are the model's input vector already.
+    fn surely_finite_with(&self, x: &[f64], inputs: &[f64], time: f64) -> bool {
+        let vehicle = self.sim.vehicle();
+        if self.delay_rear {
+            vehicle.outputs_surely_finite(x, &self.effective_inputs(inputs, time))
+        } else {
+            vehicle.outputs_surely_finite_vector(x, as_vector(inputs))
+        }
     }
 
     /// [`Self::first_non_finite`] when the bounds do not decide: from the outputs themselves.
