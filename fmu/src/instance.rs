@@ -511,12 +511,13 @@ impl Model for VehicleInstance {
         Ok(())
     }
 
-    /// The master's call of every step, without a list of changes.
+    /// The master's call of every step, without a list of changes. The shell
+    /// calls it with inputs only (its input slots, the variables of causality
+    /// input, are those bound to `Binding::Input`: tested below), so there is
+    /// nothing to sort out.
     fn set_inputs(&mut self, variables: &[Variable<Binding>], vrs: &[u32], values: &[f64], signals: &Signals) -> Result<(), CallError> {
-        if vrs.iter().all(|&vr| matches!(variables[vr as usize].binding, Binding::Input(_))) {
-            return self.inputs_changed(signals, || vrs.iter().zip(values).map(|(&vr, &value)| (variables[vr as usize].name.as_str(), value)).collect());
-        }
-        self.set(&fmi2_export::model::changes(variables, vrs, values), signals)
+        debug_assert!(vrs.iter().all(|&vr| matches!(variables[vr as usize].binding, Binding::Input(_))));
+        self.inputs_changed(signals, || vrs.iter().zip(values).map(|(&vr, &value)| (variables[vr as usize].name.as_str(), value)).collect())
     }
 
     /// Starts the run from rest; warns if the vehicle is unstable at `V`.
@@ -637,5 +638,22 @@ impl Model for VehicleInstance {
 
     fn directional_derivative(&mut self, unknowns: &[&Variable<Binding>], knowns: &[(&Variable<Binding>, f64)], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
         self.directional(unknowns, knowns, signals, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `Model::set_inputs` relies on: the shell's inputs (causality
+    /// input) are exactly the variables the model binds to its inputs.
+    #[test]
+    fn the_inputs_by_causality_are_the_inputs_by_binding() {
+        let variables = model_description::shell::describe().variables;
+        let inputs = variables.iter().filter(|v| v.causality == Causality::Input).count();
+        assert!(inputs >= N_INPUTS, "{inputs} inputs");
+        for v in &variables {
+            assert_eq!(v.causality == Causality::Input, matches!(v.binding, Binding::Input(_)), "{}", v.name);
+        }
     }
 }
