@@ -86,12 +86,13 @@ impl Plan {
 
     /// Sets the inputs at point `k`; `values` holds them on entry (from the
     /// previous step's `next`), `next` receives those at `k + 1`.
-    fn set_inputs(&self, slave: &mut dyn Slave, k: usize, values: &mut [f64], next: &mut [f64], slopes: &mut [f64]) -> Result<(), String> {
+    fn set_inputs(&self, slave: &mut dyn Slave, k: usize, values: &mut Vec<f64>, next: &mut Vec<f64>, slopes: &mut [f64]) -> Result<(), String> {
         if self.inputs.is_empty() {
             return Ok(());
         }
         if k > 0 {
-            values.copy_from_slice(next);
+            // `next` is written whole below: swapped, not copied.
+            std::mem::swap(values, next);
         }
         let t = self.time(k);
         let t1 = self.time(k + 1);
