@@ -50,6 +50,10 @@ pub struct VehicleInstance {
     /// read by value reference through `slots`; valid while `fresh`.
     flat: [f64; FLAT],
     fresh: bool,
+    /// The state and running RMS passed the cheap bound of [`Self::first_non_finite`]
+    /// since the simulator last changed: a set of inputs alone then bounds only
+    /// the inputs (the state's part stands). Cleared with `fresh`.
+    state_bounded: bool,
     /// For each value reference of an output, its place in `flat`.
     slots: Vec<Option<u16>>,
     /// The places of the last list of references read together (a master reads the same every step).
@@ -74,12 +78,19 @@ const AY_RMS: usize = Outputs::LEN;
 /// The shell's inputs (table order) as the model's input vector:
 /// `[yt1, κ1, θ1, yt2, κ2, θ2]`, then the ports (`Inputs::to_vector`).
 fn vector(u: &[f64]) -> [f64; N_INPUTS] {
+    *as_vector(u)
+}
+
+/// [`vector`] without the copy.
+fn as_vector(u: &[f64]) -> &[f64; N_INPUTS] {
     u.try_into().expect("the table has the model's inputs, in its order")
 }
 
 impl VehicleInstance {
+    /// After the simulator changed: outputs and the state's bound are to be worked out again.
     pub(crate) fn invalidate(&mut self) {
         self.fresh = false;
+        self.state_bounded = false;
     }
 
     /// After the parameters changed under it (a restored FMU state of another vehicle).
@@ -118,9 +129,15 @@ impl VehicleInstance {
     /// Only inputs changed (`signals` holds them): no vehicle to rebuild, but
     /// the outputs must stay finite; `changes` lists them for the refusal.
     fn inputs_changed<'a>(&mut self, signals: &Signals, changes: impl FnOnce() -> Vec<(&'a str, f64)>) -> Result<(), CallError> {
-        self.invalidate();
+        // The simulator is as it was: the outputs change, the state's bound stands.
+        self.fresh = false;
+        let inputs_bounded = self.state_bounded && self.surely_finite_with(&[], &signals.inputs, signals.time);
+        if inputs_bounded {
+            return Ok(());
+        }
         if let Some((name, value)) = self.first_non_finite_signal(signals) {
-            self.invalidate();
+            // The outputs computed for the refused inputs are not the instance's.
+            self.fresh = false;
             let set: Vec<String> = changes().iter().map(|(v, value)| format!("{v} = {value:e}")).collect();
             return Err(format!("{} would make {name} = {value}: values this large are beyond what the model can represent (nothing was set)", set.join(", ")));
         }
@@ -146,12 +163,24 @@ impl VehicleInstance {
     fn first_non_finite(&mut self, inputs: &[f64], time: f64) -> Option<(String, f64)> {
         // The usual answer without computing the outputs: state and inputs
         // of ordinary size (the outputs wait for a get, computed once).
-        let ay_rms = self.sim.ay_rms();
-        let effective = self.effective_inputs(inputs, time);
-        if ay_rms.is_finite() && self.sim.vehicle().outputs_surely_finite(&self.sim.state().x, &effective) {
+        // Bounds on state and inputs together: passing them bounds the state's part too.
+        if self.sim.ay_rms().is_finite() && self.surely_finite_with(&self.sim.state().x, inputs, time) {
+            self.state_bounded = true;
             return None;
         }
         self.first_non_finite_computed(inputs, time)
+    }
+
+    /// The model's cheap bound for state `x` (empty: its part stands) and the
+    /// shell's `inputs` at `time` as the model sees them; without the delay
+    /// they are the model's input vector already.
+    fn surely_finite_with(&self, x: &[f64], inputs: &[f64], time: f64) -> bool {
+        let vehicle = self.sim.vehicle();
+        if self.delay_rear {
+            vehicle.outputs_surely_finite(x, &self.effective_inputs(inputs, time))
+        } else {
+            vehicle.outputs_surely_finite_vector(x, as_vector(inputs))
+        }
     }
 
     /// [`Self::first_non_finite`] when the bounds do not decide: from the outputs themselves.
@@ -380,7 +409,7 @@ impl Model for VehicleInstance {
                 slots[v.value_reference as usize] = Some(q.eval(&numbered).map_or(AY_RMS, |k| k as usize) as u16);
             }
         }
-        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), flat: [0.0; FLAT], fresh: false, slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
+        VehicleInstance { sim, params, delay_rear: false, history: DelayLine::default(), flat: [0.0; FLAT], fresh: false, state_bounded: false, slots, reads: Reads::default(), stability: None, critical: None, signals, interface: Interface::CoSimulation, undo }
     }
 
     fn get(&mut self, v: &Variable<Binding>, signals: &Signals) -> Result<f64, CallError> {
@@ -482,12 +511,13 @@ impl Model for VehicleInstance {
         Ok(())
     }
 
-    /// The master's call of every step, without a list of changes.
+    /// The master's call of every step, without a list of changes. The shell
+    /// calls it with inputs only (its input slots, the variables of causality
+    /// input, are those bound to `Binding::Input`: tested below), so there is
+    /// nothing to sort out.
     fn set_inputs(&mut self, variables: &[Variable<Binding>], vrs: &[u32], values: &[f64], signals: &Signals) -> Result<(), CallError> {
-        if vrs.iter().all(|&vr| matches!(variables[vr as usize].binding, Binding::Input(_))) {
-            return self.inputs_changed(signals, || vrs.iter().zip(values).map(|(&vr, &value)| (variables[vr as usize].name.as_str(), value)).collect());
-        }
-        self.set(&fmi2_export::model::changes(variables, vrs, values), signals)
+        debug_assert!(vrs.iter().all(|&vr| matches!(variables[vr as usize].binding, Binding::Input(_))));
+        self.inputs_changed(signals, || vrs.iter().zip(values).map(|(&vr, &value)| (variables[vr as usize].name.as_str(), value)).collect())
     }
 
     /// Starts the run from rest; warns if the vehicle is unstable at `V`.
@@ -608,5 +638,22 @@ impl Model for VehicleInstance {
 
     fn directional_derivative(&mut self, unknowns: &[&Variable<Binding>], knowns: &[(&Variable<Binding>, f64)], signals: &Signals, out: &mut [f64]) -> Result<(), CallError> {
         self.directional(unknowns, knowns, signals, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `Model::set_inputs` relies on: the shell's inputs (causality
+    /// input) are exactly the variables the model binds to its inputs.
+    #[test]
+    fn the_inputs_by_causality_are_the_inputs_by_binding() {
+        let variables = model_description::shell::describe().variables;
+        let inputs = variables.iter().filter(|v| v.causality == Causality::Input).count();
+        assert!(inputs >= N_INPUTS, "{inputs} inputs");
+        for v in &variables {
+            assert_eq!(v.causality == Causality::Input, matches!(v.binding, Binding::Input(_)), "{}", v.name);
+        }
     }
 }
