@@ -135,7 +135,6 @@ impl Outputs {
     }
 }
 
-
 /// The magnitude of state, inputs and coefficients below which
 /// [`Vehicle::outputs_surely_finite`] vouches for finite outputs.
 const SURELY_FINITE_LIMIT: f64 = 1e30;
@@ -145,6 +144,7 @@ const SURELY_FINITE_LIMIT: f64 = 1e30;
 fn surely_small(values: &[f64]) -> bool {
     values.iter().fold(true, |ok, v| ok & (v.abs() <= SURELY_FINITE_LIMIT))
 }
+
 impl Vehicle {
     /// Outputs at state `x` with inputs `u` (accelerations need both).
     pub fn outputs(&self, x: &[f64], u: &Inputs) -> Outputs {
