@@ -282,14 +282,18 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
-        let n = table.n_inputs();
-        let spare = &mut self.spare.slopes;
-        let slopes = self.signals.slopes.get_or_insert_with(|| {
-            let mut zeros = std::mem::take(spare);
-            zeros.clear();
-            zeros.resize(n, 0.0);
-            zeros
-        });
+        // The first call of a step takes the spare buffer (sized once) and zeroes it.
+        if self.signals.slopes.is_none() {
+            let n = table.n_inputs();
+            let mut buffer = std::mem::take(&mut self.spare.slopes);
+            if buffer.len() == n {
+                buffer.fill(0.0);
+            } else {
+                buffer = vec![0.0; n];
+            }
+            self.signals.slopes = Some(buffer);
+        }
+        let slopes = self.signals.slopes.get_or_insert_with(Vec::new);
         for (&vr, &value) in vrs.iter().zip(values) {
             if let Some(slot) = table.input_slot_of(vr) {
                 slopes[slot] = value;
