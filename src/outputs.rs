@@ -82,6 +82,7 @@ impl Outputs {
 
     /// Every value, in one fixed order (the inverse of [`Outputs::from_array`]):
     /// a master that reads many outputs indexes this once per step.
+    #[inline(always)]
     pub fn to_array(&self) -> [f64; Outputs::LEN] {
         let mut a = [0.0; Outputs::LEN];
         let mut k = 0;
@@ -148,6 +149,17 @@ fn surely_small(values: &[f64]) -> bool {
 impl Vehicle {
     /// Outputs at state `x` with inputs `u` (accelerations need both).
     pub fn outputs(&self, x: &[f64], u: &Inputs) -> Outputs {
+        self.outputs_inlined(x, u)
+    }
+
+    /// [`Vehicle::outputs`] as [`Outputs::to_array`], written into `out`: inlined
+    /// both, so that the values go straight to `out` without the struct between.
+    pub fn outputs_into(&self, x: &[f64], u: &Inputs, out: &mut [f64; Outputs::LEN]) {
+        *out = self.outputs_inlined(x, u).to_array();
+    }
+
+    #[inline(always)]
+    fn outputs_inlined(&self, x: &[f64], u: &Inputs) -> Outputs {
         let p = self.params();
         let qdd = self.accelerations(x, u);
         let u = u.as_array();
@@ -321,6 +333,32 @@ mod tests {
     /// Values of ±`m` in a fixed pattern of signs.
     fn signed(n: usize, m: f64) -> Vec<f64> {
         (0..n).map(|k| if k % 3 == 1 { -m } else { m }).collect()
+    }
+
+    /// `outputs_into` gives the bits of `outputs(..).to_array()`, in every layout
+    /// with and without series dampers, at a state where every output moves.
+    #[test]
+    fn outputs_into_writes_the_bits_of_the_array_of_outputs() {
+        use crate::params::{LateralLayout, LongitudinalLayout, Param, Parameters};
+        use crate::{Inputs, Ports};
+        let mut compared = 0;
+        for ly in LateralLayout::ALL {
+            for lx in LongitudinalLayout::ALL {
+                for bsy in [5e3, crate::RIGID] {
+                    let p = Parameters::default().with_layouts(ly, lx).with(Param::Ksy, 3e5).and_then(|p| p.with(Param::Bsy, bsy)).and_then(|p| p.with(Param::Ksx, 5e6)).unwrap();
+                    let vehicle = Vehicle::new(&p);
+                    let x: Vec<f64> = (0..vehicle.n_states()).map(|k| 1e-3 * (k as f64 + 1.0).sin()).collect();
+                    let u = Inputs { ports: Ports::from_array(std::array::from_fn(|k| 10.0 * (k as f64 + 0.5).cos())), ..Inputs::from_array([2e-3, 1e-3, -4e-3, -1e-3, 1e-3, 3e-3]) };
+                    let expected = vehicle.outputs(&x, &u).to_array();
+                    let mut out = [f64::NAN; Outputs::LEN];
+                    vehicle.outputs_into(&x, &u, &mut out);
+                    assert_eq!(out.map(f64::to_bits), expected.map(f64::to_bits), "{ly:?} {lx:?} bsy = {bsy}");
+                    assert!(expected.iter().filter(|v| **v != 0.0).count() > Outputs::LEN / 2, "a state that moves the outputs");
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, LateralLayout::ALL.len() * LongitudinalLayout::ALL.len() * 2);
     }
 
     #[test]

@@ -132,6 +132,11 @@ impl Simulator {
         self.vehicle.outputs(&self.state.x, u)
     }
 
+    /// [`Simulator::outputs`]`(u).to_array()`, written into `out`.
+    pub fn outputs_into(&self, u: &Inputs, out: &mut [f64; Outputs::LEN]) {
+        self.vehicle.outputs_into(&self.state.x, u, out);
+    }
+
     /// RMS carbody lateral acceleration since the start, `sqrt(∫a_y² dt / t)` (0 at `t = 0`).
     pub fn ay_rms(&self) -> f64 {
         if self.state.time > 0.0 {

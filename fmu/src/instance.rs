@@ -311,8 +311,11 @@ impl VehicleInstance {
     /// Computed once for the inputs and time the shell hands over (until they change).
     fn outputs(&mut self, inputs: &[f64], time: f64) -> &[f64; FLAT] {
         if !self.fresh {
-            let outputs = self.sim.outputs(&self.effective_inputs(inputs, time));
-            self.flat[..Outputs::LEN].copy_from_slice(&outputs.to_array());
+            let u = self.effective_inputs(inputs, time);
+            // FLAT > Outputs::LEN (const), so the chunk is always there.
+            if let Some(head) = self.flat.first_chunk_mut() {
+                self.sim.outputs_into(&u, head);
+            }
             self.flat[AY_RMS] = self.sim.ay_rms();
             self.fresh = true;
         }
