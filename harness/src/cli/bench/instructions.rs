@@ -116,7 +116,9 @@ impl ModelCost {
         let rms = p.cost("stepping::gram_integral");
         // The discretisation is made once, at the first step: not a cost per step.
         let step = p.cost("Simulator::step").saturating_sub(p.cost("Discretisation::new"));
-        ModelCost { update, rms, step_rest: step.saturating_sub(update + rms), outputs: p.cost("Vehicle>::outputs") }
+        // The bare loop computes the outputs' struct, the FMU writes their array in place.
+        let outputs = p.cost("Vehicle>::outputs") + p.cost("Vehicle>::outputs_into");
+        ModelCost { update, rms, step_rest: step.saturating_sub(update + rms), outputs }
     }
     fn total(&self) -> u64 {
         self.update + self.rms + self.step_rest + self.outputs
