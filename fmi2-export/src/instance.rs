@@ -282,18 +282,16 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
-        // The first call of a step takes the spare buffer (sized once) and zeroes it.
-        if self.signals.slopes.is_none() {
-            let n = table.n_inputs();
-            let mut buffer = std::mem::take(&mut self.spare.slopes);
-            if buffer.len() == n {
-                buffer.fill(0.0);
-            } else {
-                buffer = vec![0.0; n];
-            }
-            self.signals.slopes = Some(buffer);
-        }
-        let slopes = self.signals.slopes.get_or_insert_with(Vec::new);
+        // The first call of a step takes the spare buffer (sized once: the
+        // resize is a no-op after the first step) and zeroes it.
+        let n = table.n_inputs();
+        let spare = &mut self.spare.slopes;
+        let slopes = self.signals.slopes.get_or_insert_with(|| {
+            let mut zeros = std::mem::take(spare);
+            zeros.resize(n, 0.0);
+            zeros.fill(0.0);
+            zeros
+        });
         for (&vr, &value) in vrs.iter().zip(values) {
             if let Some(slot) = table.input_slot_of(vr) {
                 slopes[slot] = value;

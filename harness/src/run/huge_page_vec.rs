@@ -164,12 +164,6 @@ impl std::fmt::Debug for HugePageVec {
     }
 }
 
-impl From<Vec<f64>> for HugePageVec {
-    fn from(v: Vec<f64>) -> HugePageVec {
-        HugePageVec { storage: Storage::Heap(v) }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
